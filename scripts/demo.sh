@@ -4,4 +4,5 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/env.sh
-python -m x4_tools.run scenarios/hover_ns.yaml "$@"
+# --force: bags/hover_ns is the reference run directory this command regenerates.
+python -m x4_tools.run scenarios/hover_ns.yaml --force "$@"

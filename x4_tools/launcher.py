@@ -3,15 +3,24 @@
 
 Each node runs from the colcon install tree exactly as ``ros2 run <pkg> <exe>`` would
 start it (``lib/<pkg>/<exe>`` found through AMENT_PREFIX_PATH), in its own process
-group, with a parameters file written for the run.  This process records every topic
-to a rosbag2 MCAP bag (recorder.py), prints progress (simulated time against the
-scenario's duration and the real-time factor), stops the run when the simulated clock
-reaches the duration, and on Ctrl-C or when a node dies stops every process and still
-finalizes the bag.
+group, with a parameters file written for the run.
+
+Recording is lossless by construction: each node appends what it publishes to a spool
+file of the run (x4_common/spool.py, ``X4_SPOOL_DIR``), and when the run ends this
+process merges the spools into one ordered rosbag2 MCAP bag (bagmerge.py) and checks,
+per topic, that what was published is what was recorded.  No DDS recorder competes for
+the CPU, so a loaded machine slows a lockstep run down but cannot make it lose data.
+
+This process prints progress (simulated time against the scenario's duration and the
+real-time factor), stops the run when the simulated clock reaches the duration, and on
+Ctrl-C, SIGTERM or when a node dies stops every process and still writes the bag.  If
+this process is killed (SIGKILL), every node gets SIGTERM from the kernel
+(PR_SET_PDEATHSIG, x4_common/ros_run.py) and closes its spool; ``python -m
+x4_tools.bag recover RUN_DIR`` then writes the bag.
 """
+import fcntl
 import os
 from pathlib import Path
-import shutil
 import signal
 import subprocess
 import sys
@@ -19,7 +28,9 @@ import time
 
 import yaml
 
+from x4_tools import bagmerge
 from x4_tools.recorder import Recorder
+from x4_tools.rundir import prepare
 from x4_tools.scenario import node_params
 
 REPO = Path(__file__).resolve().parents[1]
@@ -42,12 +53,37 @@ def _background():
         os.sched_setscheduler(0, os.SCHED_IDLE, os.sched_param(0))
     except (AttributeError, OSError):
         os.nice(10)
-# Lockstep start: the plant waits for these subscriber counts (the peer + the recorder).
-WAIT_TOPICS = ['/x4/imu:2', '/x4/truth/odom:2']
+
+
+# Lockstep start: the plant waits for these subscriber counts (its peers).
+WAIT_TOPICS = ['/x4/imu:1', '/x4/truth/odom:1']
+# Topics no node of the run publishes: recorded over DDS by this process (best effort).
+DDS_TOPICS = ['/x4/pilot/sticks']
+# Domain ids the launcher hands out, one per concurrent run (locks in DOMAIN_LOCKS).
+DOMAIN_RANGE = range(1, 96)
+DOMAIN_LOCKS = Path(os.environ.get('TMPDIR', '/tmp'))
+QUIET_S = 1.0    # end of run: the spools have not grown for this long [s]
 
 
 class RunError(RuntimeError):
     """The run could not start or a node died; the message says which and why."""
+
+
+class Interrupted(RunError):
+    """Ctrl-C or SIGTERM before the run started."""
+
+
+def claim_domain():
+    """A ROS_DOMAIN_ID no other launcher run on this host holds; returns (id, lock)."""
+    for d in DOMAIN_RANGE:
+        f = open(DOMAIN_LOCKS / f'x4_ros_domain_{d}.lock', 'a')
+        try:
+            fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            f.close()
+            continue
+        return d, f
+    raise RunError(f'no free ROS domain id in {DOMAIN_RANGE}: too many runs at once')
 
 
 def find_executable(pkg, exe):
@@ -75,12 +111,14 @@ def _child_env():
 
 
 class Run:
-    """One scenario run: processes, recorder, progress, clean stop."""
+    """One scenario run: processes, spools, progress, clean stop, the bag."""
 
-    def __init__(self, sc, out_dir, quiet=False):
+    def __init__(self, sc, out_dir, quiet=False, force=False, domain_id=None):
         self.sc = sc
         self.out = Path(out_dir)
         self.quiet = quiet
+        self.force = force
+        self.domain_id = domain_id
         self.procs = {}
         self.logs = {}
         self.stop_reason = None
@@ -101,9 +139,11 @@ class Run:
         pkg, exe, _ = EXECUTABLES[key]
         log = open(self.out / 'logs' / f'{key}.log', 'w')
         self.logs[key] = log
+        env = dict(_child_env(), X4_SPOOL_DIR=str(self.out / 'spool'),
+                   X4_LAUNCHER_PID=str(os.getpid()), ROS_DOMAIN_ID=str(self.domain_id))
         self.procs[key] = subprocess.Popen(
             [str(find_executable(pkg, exe)), '--ros-args', '--params-file', str(pfile)],
-            stdout=log, stderr=subprocess.STDOUT, env=_child_env(), process_group=0)
+            stdout=log, stderr=subprocess.STDOUT, env=env, process_group=0)
 
     def _dead(self):
         for key, p in self.procs.items():
@@ -133,20 +173,27 @@ class Run:
             log.close()
 
     def execute(self):
-        """Run to the end; return a summary dict. Raises RunError if a node dies."""
+        """Run to the end; return a summary dict. Raises RunError if it cannot start."""
         import rclpy
+        from rclpy.signals import SignalHandlerOptions
         from x4_common.ros_run import make_executor
-        bag = self.out
-        if bag.exists():
-            shutil.rmtree(bag)
-        (self.out / 'logs').mkdir(parents=True)
+        prepare(self.out, force=self.force, scenario=self.sc['name'])
+        (self.out / 'logs').mkdir()
+        (self.out / 'spool').mkdir()
         files = self._write_params()
-        rclpy.init(args=['--ros-args', '-p', 'use_sim_time:=true'])
+        lock = None
+        if self.domain_id is None:
+            self.domain_id, lock = claim_domain()
+        os.environ['ROS_DOMAIN_ID'] = str(self.domain_id)
+        # This process handles Ctrl-C and SIGTERM itself (stop the nodes, write the bag).
+        old = {sig: signal.signal(sig, self._on_signal)
+               for sig in (signal.SIGINT, signal.SIGTERM)}
+        rclpy.init(args=['--ros-args', '-p', 'use_sim_time:=true'],
+                   signal_handler_options=SignalHandlerOptions.NO)
         node = rclpy.create_node('x4_launcher')
-        recorder = Recorder(node, bag / 'bag')
+        recorder = Recorder(node, DDS_TOPICS)
         executor = make_executor()
         executor.add_node(node)
-        old = signal.signal(signal.SIGINT, self._on_sigint)
         t_wall0 = time.monotonic()
         summary = {}
         try:
@@ -155,33 +202,45 @@ class Run:
             self._wait_nodes(node, executor, ['x4_polhemus', 'x4_controller', 'x4_rc_bridge'])
             self._start('sim', files['sim'])
             if self.sc['mode'] == 'lockstep':
-                _background()           # the recorder too (this process)
+                _background()           # progress only: never delay the graph
             summary = self._monitor(executor, recorder, t_wall0)
         finally:
-            signal.signal(signal.SIGINT, old)
             self.stop()
-            t_end = time.monotonic() + 0.3
-            while time.monotonic() < t_end:      # drain what is in flight
-                executor.spin_once(timeout_sec=0.05)
-            recorder.close()
             node.destroy_node()
             rclpy.try_shutdown()
-        summary.update(messages=recorder.count, bag=str(bag / 'bag'))
+            for sig, handler in old.items():
+                signal.signal(sig, handler)
+            summary.update(self._write_bag(recorder.messages))
+            if lock is not None:
+                lock.close()
+        summary['ros_domain_id'] = self.domain_id
         return summary
 
-    def _on_sigint(self, *_):
-        self.stop_reason = 'interrupted (Ctrl-C)'
+    def _write_bag(self, dds_messages):
+        """Merge the spools (+ what came over DDS) into <out>/bag; the counts report."""
+        report = bagmerge.merge(bagmerge.spool_files(self.out / 'spool'), self.out / 'bag',
+                                extra=dds_messages)
+        lost = bagmerge.losses(report)
+        unprocessed = bagmerge.unprocessed(report)
+        return {'bag': 'bag', 'messages': report['messages'], 'topics': report['topics'],
+                'lost': lost, 'unprocessed': unprocessed,
+                'node_stats': {k: v['stats'] for k, v in report['spools'].items()
+                               if v['stats']}}
+
+    def _on_signal(self, signum, _frame):
+        self.stop_reason = ('interrupted (Ctrl-C)' if signum == signal.SIGINT
+                            else 'interrupted (SIGTERM)')
 
     def _wait_nodes(self, node, executor, names, timeout=30.0):
         t0 = time.monotonic()
         while time.monotonic() - t0 < timeout:
             executor.spin_once(timeout_sec=0.05)
+            if self.stop_reason:
+                raise Interrupted(self.stop_reason)
             dead = self._dead()
             if dead:
                 raise RunError(f'node {dead[0]} exited with code {dead[1]} at start-up:\n'
                                + self._tail(dead[0]))
-            if self.stop_reason:
-                raise RunError(self.stop_reason)
             if set(names) <= set(node.get_node_names()):
                 return
         raise RunError(f'nodes {names} did not appear within {timeout} s')
@@ -189,23 +248,24 @@ class Run:
     def _monitor(self, executor, recorder, t_wall0):
         end_ns = int(round(self.sc['duration_s'] * 1e9))
         t_start, sim0, t_first = None, 0, None
-        # Real time: a late recorder gets the /clock history at once; measure from 0.5 s
-        # later.  Lockstep: the plant starts only once the recorder is subscribed.
+        # Real time: a late subscriber gets the /clock history at once; measure from 0.5 s
+        # later.  Lockstep: the plant starts only once its peers are subscribed.
         skip = 0.0 if self.sc['mode'] == 'lockstep' else 0.5
         last_print = 0.0
+        sim_ns = 0
         while True:
             executor.spin_once(timeout_sec=0.05)
             now = time.monotonic()
             sim_ns = recorder.clock_ns
             if t_first is None and sim_ns > 0:
-                t_first = now             # measure from 0.5 s later: any /clock history
-            if t_start is None and sim_ns > 0 and now - t_first >= skip:  # has arrived
+                t_first = now
+            if t_start is None and sim_ns > 0 and now - t_first >= skip:
                 t_start, sim0 = now, sim_ns
             if now - last_print > 0.5 or sim_ns >= end_ns:
                 last_print = now
                 self._progress(sim_ns, sim_ns - sim0, end_ns, now - (t_start or now))
             if sim_ns >= end_ns:
-                self._quiesce(executor, recorder)
+                self._quiesce(executor)
                 break
             if self.stop_reason:
                 print(f'\n{self.stop_reason}: stopping, the bag is kept', flush=True)
@@ -219,20 +279,25 @@ class Run:
         wall = now - (t_start or now)
         if not self.quiet:
             print(flush=True)
-        return {'sim_time_s': sim_ns / 1e9, 'measured_sim_s': (sim_ns - sim0) / 1e9,
-                'wall_time_s': wall,
+        return {'mode': self.sc['mode'], 'sim_time_s': sim_ns / 1e9,
+                'measured_sim_s': (sim_ns - sim0) / 1e9, 'wall_time_s': wall,
                 'real_time_factor': (sim_ns - sim0) / 1e9 / wall if wall > 0 else 0.0,
                 'stopped': self.stop_reason, 'total_wall_s': now - t_wall0}
 
-    @staticmethod
-    def _quiesce(executor, recorder, quiet_s=0.5, limit_s=10.0):
-        """Let the last answers in flight arrive: until no message for quiet_s."""
+    def _spool_bytes(self):
+        return tuple(p.stat().st_size for p in bagmerge.spool_files(self.out / 'spool'))
+
+    def _quiesce(self, executor, limit_s=30.0):
+        """Let the last answers in flight be published: until the spools stop growing."""
         t0 = last = time.monotonic()
-        seen = recorder.seq
-        while time.monotonic() - last < quiet_s and time.monotonic() - t0 < limit_s:
+        seen = self._spool_bytes()
+        while time.monotonic() - last < QUIET_S and time.monotonic() - t0 < limit_s:
             executor.spin_once(timeout_sec=0.05)
-            if recorder.seq != seen:
-                seen, last = recorder.seq, time.monotonic()
+            if self.stop_reason or self._dead():
+                return
+            now_bytes = self._spool_bytes()
+            if now_bytes != seen:
+                seen, last = now_bytes, time.monotonic()
 
     def _progress(self, sim_ns, advanced_ns, end_ns, wall):
         if self.quiet:

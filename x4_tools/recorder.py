@@ -1,22 +1,15 @@
 # Copyright 2026 X4 testbed emulator contributors. Apache-2.0.
-"""Record topics to a rosbag2 MCAP bag with rosbags, deterministically.
+"""The graph's topics, and the DDS side of a launcher run's recording.
 
-Messages arrive as raw CDR (no deserialization).  The bag's log time of each message is
-its own stamp (header.stamp, or the time itself for rosgraph_msgs/Clock), read from the
-CDR bytes, so two runs of one scenario give the same bag whatever the machine's load.
-Messages are written in (log time, topic, arrival order within the topic) order: they
-are buffered and flushed once the simulated clock is FLUSH_LAG_NS past them, and all of
-them on ``close()`` (which Ctrl-C reaches too), so nothing received is lost.
+A run's messages are recorded by their publishers (spools, x4_common/spool.py) and
+merged into the bag by x4_tools/bagmerge.py.  ``Recorder`` here subscribes over DDS
+only to what no node of the run spools (``/x4/pilot/sticks`` from an outside pilot, say),
+raw and without deserializing, and follows ``/clock`` for the launcher's progress.  Its
+log times are the messages' own stamps, as for the spooled topics.
 """
-import heapq
-import struct
-
-from rosbags.rosbag2 import StoragePlugin, Writer
-from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
-from rosbags.typesys import get_typestore, Stores
 from x4_common.ros_qos import GRAPH_QOS as QOS
+from x4_common.spool import cdr_stamp_ns  # noqa: F401  (re-exported for the tools)
 
-FLUSH_LAG_NS = 2_000_000_000
 # The graph's topics and types (docs/ARCHITECTURE.md).
 TOPICS = {
     '/clock': 'rosgraph_msgs/msg/Clock',
@@ -33,15 +26,6 @@ TOPICS = {
     '/x4/rc/frame': 'sensor_msgs/msg/Joy',
     '/x4/rc/diagnostics': 'diagnostic_msgs/msg/DiagnosticArray',
 }
-_TIME = struct.Struct('<iI')   # CDR little endian: int32 sec, uint32 nanosec after 4 bytes
-
-
-def cdr_stamp_ns(data) -> int:
-    """Stamp of a CDR message whose first field is a Header or a Time [ns]."""
-    if bytes(data[:2]) != b'\x00\x01':
-        raise ValueError('not a little-endian CDR message')
-    sec, nsec = _TIME.unpack_from(data, 4)
-    return sec * 1_000_000_000 + nsec
 
 
 def load_type(name):
@@ -52,50 +36,20 @@ def load_type(name):
 
 
 class Recorder:
-    """Subscribe raw to TOPICS on ``node`` and write them to the bag at ``path``."""
+    """Follow /clock; collect (topic, log time, CDR bytes) of ``topics`` over DDS."""
 
-    def __init__(self, node, path, topics=None):
-        self.topics = dict(topics or TOPICS)
-        self.writer = Writer(path, version=9, storage_plugin=StoragePlugin.MCAP)
-        # zstd chunk compression inside the MCAP file ('storage' mode: what the rosbag2
-        # MCAP plugin reads natively).
-        self.writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
-        self.writer.open()
-        store = get_typestore(Stores.ROS2_JAZZY)
-        self.conns = {t: self.writer.add_connection(t, ty, typestore=store)
-                      for t, ty in self.topics.items()}
-        self.order = {t: i for i, t in enumerate(sorted(self.topics))}
-        self.heap = []
-        self.seq = 0
-        self.count = 0
+    def __init__(self, node, topics=()):
+        self.messages = []
         self.clock_ns = 0
-        self.closed = False
-        self.subs = [node.create_subscription(load_type(ty), t, self._cb(t), QOS, raw=True)
-                     for t, ty in self.topics.items()]
+        self.subs = [node.create_subscription(load_type(TOPICS[t]), t, self._cb(t), QOS,
+                                              raw=True) for t in topics]
+        self.subs.append(node.create_subscription(load_type(TOPICS['/clock']), '/clock',
+                                                  self._on_clock, QOS, raw=True))
+
+    def _on_clock(self, data):
+        self.clock_ns = max(self.clock_ns, cdr_stamp_ns(data))
 
     def _cb(self, topic):
-        rank = self.order[topic]
-
         def on_msg(data):
-            t = cdr_stamp_ns(data)
-            if topic == '/clock':
-                self.clock_ns = max(self.clock_ns, t)
-            self.seq += 1
-            heapq.heappush(self.heap, (t, rank, self.seq, topic, bytes(data)))
-            if self.clock_ns - self.heap[0][0] > FLUSH_LAG_NS:
-                self._flush(self.clock_ns - FLUSH_LAG_NS)
+            self.messages.append((topic, cdr_stamp_ns(data), bytes(data)))
         return on_msg
-
-    def _flush(self, upto=None):
-        while self.heap and (upto is None or self.heap[0][0] <= upto):
-            t, _, _, topic, data = heapq.heappop(self.heap)
-            self.writer.write(self.conns[topic], t, data)
-            self.count += 1
-
-    def close(self):
-        """Write everything still buffered and finalize the bag (metadata.yaml)."""
-        if self.closed:
-            return
-        self.closed = True
-        self._flush()
-        self.writer.close()

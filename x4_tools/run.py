@@ -2,20 +2,26 @@
 """``python -m x4_tools.run SCENARIO.yaml``: run a scenario, record it, plot it.
 
 Writes <out>/bag (rosbag2 MCAP: metadata.yaml + .mcap), <out>/plot.png,
-<out>/summary.yaml, <out>/params/*.yaml (what each node was given) and <out>/logs/.
-Exit codes: 0 done, 1 the run failed (a node died; the bag is still finalized),
-2 the scenario or a command-line value was refused (nothing was started),
-130 interrupted by Ctrl-C (the bag is still finalized).
+<out>/summary.yaml, <out>/params/*.yaml (what each node was given), <out>/logs/ and
+<out>/spool/ (what each node published, merged into the bag at the end; removed once
+the bag holds all of it).  ``--out`` must be new, empty or a previous run directory
+(marked ``.x4run``; replaced only with ``--force``).  Each run gets a ROS domain id of
+its own (printed; ``--domain-id`` to choose it).
+Exit codes: 0 done, 1 the run failed (a node died, or a message was lost: the summary
+names it; the bag is still written), 2 the scenario, a command-line value or the output
+directory was refused (nothing was started), 130 interrupted by Ctrl-C or SIGTERM (the
+bag is still written).
 """
 import argparse
 import json
-import os
 from pathlib import Path
+import shutil
 import sys
 
 import yaml
 
-from x4_tools.launcher import REPO, Run, RunError
+from x4_tools.launcher import Interrupted, REPO, Run, RunError
+from x4_tools.rundir import RunDirError
 from x4_tools.scenario import load, ScenarioError, validate
 
 
@@ -29,6 +35,12 @@ def _args(argv):
     ap.add_argument('--seed', type=int, help='override the seed')
     ap.add_argument('--no-plot', action='store_true', help='skip the PNG and metrics')
     ap.add_argument('--quiet', action='store_true', help='no progress line')
+    ap.add_argument('--force', action='store_true',
+                    help='replace the previous run in --out (only a run directory)')
+    ap.add_argument('--domain-id', type=int, choices=range(0, 233), metavar='0..232',
+                    help='ROS_DOMAIN_ID of the run (default: a free one of its own)')
+    ap.add_argument('--keep-spool', action='store_true',
+                    help='keep <out>/spool after the bag is written')
     return ap.parse_args(argv)
 
 
@@ -46,39 +58,58 @@ def main(argv=None):
         print(f'error: {e}', file=sys.stderr)
         return 2
     out = Path(a.out) if a.out else REPO / 'bags' / sc['name']
-    os.environ.setdefault('ROS_DOMAIN_ID', str(os.getpid() % 200 + 1))
-    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     print(f"scenario {sc['name']}: {sc['duration_s']} s simulated, {sc['mode']}, "
           f"seed {sc['seed']} -> {out}", flush=True)
-    run = Run(sc, out, quiet=a.quiet)
+    run = Run(sc, out, quiet=a.quiet, force=a.force, domain_id=a.domain_id)
     try:
         summary = run.execute()
+    except RunDirError as e:
+        print(f'error: {e}', file=sys.stderr)
+        return 2
+    except Interrupted as e:
+        print(f'{e}: stopped during start-up; the bag is written', file=sys.stderr)
+        return 130
     except RunError as e:
         print(f'error: {e}', file=sys.stderr)
         return 1
+    except OSError as e:
+        print(f'error: {e}', file=sys.stderr)
+        return 1
     summary['scenario'] = sc['name']
+    if not summary['lost'] and not a.keep_spool:
+        shutil.rmtree(out / 'spool')
     if not a.no_plot:
         from x4_tools.bagdata import load as load_bag
         from x4_tools.report import metrics, plot
-        data = load_bag(summary['bag'])
+        data = load_bag(out / summary['bag'])
         sp = sc['sections']['controller'].get('setpoint_m', [0.0, 0.0, 0.20])
         summary['metrics'] = metrics(data, sp)
         plot(data, out / 'plot.png', f"{sc['name']}: {sc['description']}"[:90], sp)
-        summary['plot'] = str(out / 'plot.png')
+        summary['plot'] = 'plot.png'
     (out / 'summary.yaml').write_text(yaml.safe_dump(json.loads(json.dumps(summary))))
     print(f"done: {summary['sim_time_s']:.2f} s simulated; {summary['measured_sim_s']:.2f} s "
           f"of it in {summary['wall_time_s']:.2f} s wall "
           f"({summary['real_time_factor']:.1f}x real time), {summary['messages']} messages "
-          f"-> {summary['bag']}")
+          f"-> {out / summary['bag']} (ROS_DOMAIN_ID {summary['ros_domain_id']})")
+    if summary['lost']:
+        print('error: messages were lost:\n  ' + '\n  '.join(summary['lost']),
+              file=sys.stderr)
+        return 1
+    if summary['unprocessed'] and not summary.get('stopped'):
+        print('warning: the run ended before every message was taken:\n  '
+              + '\n  '.join(summary['unprocessed']), file=sys.stderr)
     if 'metrics' in summary:
         m = summary['metrics']
         print(f"position RMS error after 10 s [cm]: "
               f"{', '.join(f'{100 * v:.1f}' for v in m['rms_error_m'])}; "
-              f"left the tracker workspace: {m['left_workspace']}; plot: {summary['plot']}")
+              f"left the tracker workspace: {m['left_workspace']}; plot: {out / 'plot.png'}")
     if summary.get('stopped'):
-        return 130 if 'Ctrl-C' in summary['stopped'] else 1
+        return 130 if 'interrupted' in summary['stopped'] else 1
     return 0
 
 
 if __name__ == '__main__':
-    sys.exit(main())
+    try:
+        sys.exit(main())
+    except KeyboardInterrupt:        # Ctrl-C before the run started: nothing to keep
+        sys.exit(130)

@@ -33,6 +33,7 @@ from sensor_msgs.msg import TimeReference
 from x4_common.ros_params import declare, Spec
 from x4_common.ros_qos import GRAPH_QOS as QOS
 from x4_common.ros_run import run
+from x4_common.ros_spool import create_publisher, create_subscription
 from x4_common.ros_time import ns_from_s, ns_from_stamp, stamp
 from x4_polhemus_emu.fastrak_model import (DEFAULT_PARAMS, make_model, MODELS,
                                            STATUS_HEMISPHERE_FLIP, STATUS_NO_RECORD,
@@ -100,10 +101,10 @@ class PolhemusNode(Node):
         self.counts = {'samples': 0, 'no_record': 0, 'outside': 0, 'flips': 0}
         self.last_status = None
         self.last_diag_ns = None
-        self.pub_pose = self.create_publisher(PoseStamped, 'x4/polhemus/pose', QOS)
-        self.pub_rx = self.create_publisher(TimeReference, 'x4/polhemus/rx', QOS)
-        self.pub_diag = self.create_publisher(DiagnosticArray, 'x4/polhemus/diagnostics', QOS)
-        self.create_subscription(Odometry, 'x4/truth/odom', self.on_truth, QOS)
+        self.pub_pose = create_publisher(self, PoseStamped, 'x4/polhemus/pose', QOS)
+        self.pub_rx = create_publisher(self, TimeReference, 'x4/polhemus/rx', QOS)
+        self.pub_diag = create_publisher(self, DiagnosticArray, 'x4/polhemus/diagnostics', QOS)
+        create_subscription(self, Odometry, 'x4/truth/odom', self.on_truth, QOS)
         if not p['lockstep']:
             self.create_timer(0.001, self._flush)    # on the simulated clock
         self.get_logger().info(f"tracker ready: '{p['model']}', period {p['sample_period_s']} s, "

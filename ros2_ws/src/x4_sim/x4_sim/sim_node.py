@@ -32,6 +32,7 @@ from sensor_msgs.msg import Imu, JointState
 from x4_common.ros_params import declare, on_set_checker, Spec
 from x4_common.ros_qos import GRAPH_QOS as QOS
 from x4_common.ros_run import run
+from x4_common.ros_spool import create_publisher, create_subscription
 from x4_common.ros_time import ns_from_s, ns_from_stamp, s_from_ns, stamp
 from x4_sim.disturbances import HandPushes, parse_schedule
 from x4_sim.dynamics import Plant
@@ -110,12 +111,12 @@ class SimNode(Node):
         self.rejected = 0
         self.waiting_for = None          # lockstep: stamp of the motor command needed next
 
-        self.pub_clock = self.create_publisher(Clock, '/clock', QOS)
-        self.pub_imu = self.create_publisher(Imu, 'x4/imu', QOS)
-        self.pub_odom = self.create_publisher(Odometry, 'x4/truth/odom', QOS)
-        self.pub_dist = self.create_publisher(WrenchStamped, 'x4/disturbance', QOS)
-        self.create_subscription(JointState, 'x4/motors', self.on_motors, QOS)
-        self.create_subscription(WrenchStamped, 'x4/external_wrench', self.on_wrench, QOS)
+        self.pub_clock = create_publisher(self, Clock, '/clock', QOS)
+        self.pub_imu = create_publisher(self, Imu, 'x4/imu', QOS)
+        self.pub_odom = create_publisher(self, Odometry, 'x4/truth/odom', QOS)
+        self.pub_dist = create_publisher(self, WrenchStamped, 'x4/disturbance', QOS)
+        create_subscription(self, JointState, 'x4/motors', self.on_motors, QOS)
+        create_subscription(self, WrenchStamped, 'x4/external_wrench', self.on_wrench, QOS)
         self.add_on_set_parameters_callback(on_set_checker(SPECS, self._read_only))
         self.imu_msg = Imu()
         self.imu_msg.header.frame_id = p['child_frame_id']

@@ -1,0 +1,91 @@
+# Copyright 2026 X4 testbed emulator contributors. Apache-2.0.
+"""
+Publishers and subscriptions that also spool (x4_common/spool.py), for lossless runs.
+
+When the environment variable ``X4_SPOOL_DIR`` names a directory (the launcher sets it
+for the nodes of a run), every message a node publishes through ``create_publisher``
+is serialized once, published raw and appended to ``<dir>/<node name>.x4spool``; every
+message a subscription made with ``create_subscription`` takes is counted.  Without the
+variable (``ros2 run``) these are rclpy's own publisher and subscription: no cost.
+``ros_run.run`` flushes the spool when the node is idle and closes it (trailer with the
+final counts) on any exit, Ctrl-C, SIGTERM and the launcher's death included.
+"""
+import os
+from pathlib import Path
+
+from rclpy.serialization import serialize_message
+
+from x4_common.spool import SpoolWriter, SUFFIX
+
+SPOOL_ENV = 'X4_SPOOL_DIR'
+_SPOOLS = {}        # node name -> SpoolWriter
+
+
+def type_name(msg_type):
+    """'pkg/msg/Type' of an rclpy message class."""
+    return f"{msg_type.__module__.split('.')[0]}/msg/{msg_type.__name__}"
+
+
+def spool_of(node):
+    """Return the node's SpoolWriter, or None when spooling is off."""
+    name = node.get_name()
+    if name in _SPOOLS:
+        return _SPOOLS[name]
+    directory = os.environ.get(SPOOL_ENV)
+    if not directory:
+        return None
+    _SPOOLS[name] = SpoolWriter(Path(directory) / f'{name}{SUFFIX}')
+    return _SPOOLS[name]
+
+
+class SpoolingPublisher:
+    """An rclpy publisher whose every message is also appended to the node's spool."""
+
+    def __init__(self, pub, spool, msg_type):
+        self.pub = pub
+        self.spool = spool
+        self.topic = pub.topic_name
+        self.tid = spool.topic_id(self.topic, type_name(msg_type))
+
+    def publish(self, msg):
+        """Serialize once; spool and publish the same bytes."""
+        data = serialize_message(msg)
+        self.spool.write(self.tid, self.topic, data)
+        self.pub.publish(data)
+
+    def __getattr__(self, name):
+        return getattr(self.pub, name)
+
+
+def create_publisher(node, msg_type, topic, qos):
+    """node.create_publisher, spooled when X4_SPOOL_DIR is set."""
+    pub = node.create_publisher(msg_type, topic, qos)
+    spool = spool_of(node)
+    return pub if spool is None else SpoolingPublisher(pub, spool, msg_type)
+
+
+def create_subscription(node, msg_type, topic, callback, qos):
+    """node.create_subscription, counting what it takes when X4_SPOOL_DIR is set."""
+    spool = spool_of(node)
+    if spool is None:
+        return node.create_subscription(msg_type, topic, callback, qos)
+    sub = None
+
+    def counted(msg):
+        spool.count_received(sub.topic_name)
+        callback(msg)
+    sub = node.create_subscription(msg_type, topic, counted, qos)
+    spool.received.setdefault(sub.topic_name, 0)
+    return sub
+
+
+def flush_all():
+    """Flush every open spool (called when the node is idle)."""
+    for s in _SPOOLS.values():
+        s.flush()
+
+
+def close_all():
+    """Close every spool with its trailer (idempotent)."""
+    for s in _SPOOLS.values():
+        s.close()

@@ -1,0 +1,57 @@
+# Copyright 2026 X4 testbed emulator contributors. Apache-2.0.
+"""
+Run directories: created and marked by the launcher, never anyone else's files.
+
+A run directory holds a marker file ``.x4run``.  ``prepare`` accepts a new or empty
+directory; a previous run directory only with ``force`` (and then removes only the
+entries a run writes); anything else is refused, so ``--out .`` or ``--out ~`` can never
+wipe a user's files.
+"""
+import json
+import os
+from pathlib import Path
+import shutil
+import time
+
+MARKER = '.x4run'
+# What a run writes; --force removes these and nothing else.
+ENTRIES = ('bag', 'spool', 'logs', 'params', 'plot.png', 'summary.yaml', MARKER)
+
+
+class RunDirError(ValueError):
+    """The output directory cannot be used; the message says why and what to do."""
+
+
+def is_run_dir(path) -> bool:
+    """True if path is a directory the launcher created (it holds the marker)."""
+    return (Path(path) / MARKER).is_file()
+
+
+def prepare(out, force=False, scenario=''):
+    """Make ``out`` ready for a new run (see the module docstring); return its Path."""
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise RunDirError(f'--out {out}: exists and is not a directory')
+    if out.is_dir() and any(out.iterdir()):
+        if not is_run_dir(out):
+            raise RunDirError(f'--out {out}: directory is not empty and is not a run '
+                              f'directory (no {MARKER} marker); refusing to write into it. '
+                              'Choose a new or empty directory.')
+        if not force:
+            raise RunDirError(f'--out {out}: holds a previous run; pass --force to '
+                              'replace it')
+        for name in ENTRIES:
+            p = out / name
+            if p.is_dir() and not p.is_symlink():
+                shutil.rmtree(p)
+            elif p.exists() or p.is_symlink():
+                p.unlink()
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        (out / MARKER).write_text(json.dumps({
+            'created_by': 'x4_tools.run', 'scenario': scenario,
+            'created_unix_s': round(time.time(), 3), 'pid': os.getpid()}) + '\n')
+    except OSError as e:
+        raise RunDirError(f'--out {out}: cannot create the run directory: {e.strerror}') \
+            from None
+    return out
