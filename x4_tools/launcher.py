@@ -86,6 +86,17 @@ def claim_domain():
     raise RunError(f'no free ROS domain id in {DOMAIN_RANGE}: too many runs at once')
 
 
+# Started between the launcher and each node's executable: from exec on, the node gets
+# SIGTERM when the launcher dies, even by SIGKILL (Linux PR_SET_PDEATHSIG survives exec),
+# so a node still importing its modules is stopped at once too.
+PDEATHSIG_EXEC = (
+    'import ctypes, os, signal, sys\n'
+    'ctypes.CDLL(None).prctl(1, int(signal.SIGTERM), 0, 0, 0)\n'
+    'if os.getppid() != int(sys.argv[1]):\n'
+    '    sys.exit(143)\n'
+    'os.execv(sys.argv[2], sys.argv[2:])\n')
+
+
 def find_executable(pkg, exe):
     """lib/<pkg>/<exe> on AMENT_PREFIX_PATH, else in ros2_ws/install (like ros2 run)."""
     prefixes = [p for p in os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep) if p]
@@ -142,7 +153,8 @@ class Run:
         env = dict(_child_env(), X4_SPOOL_DIR=str(self.out / 'spool'),
                    X4_LAUNCHER_PID=str(os.getpid()), ROS_DOMAIN_ID=str(self.domain_id))
         self.procs[key] = subprocess.Popen(
-            [str(find_executable(pkg, exe)), '--ros-args', '--params-file', str(pfile)],
+            [sys.executable, '-S', '-c', PDEATHSIG_EXEC, str(os.getpid()),
+             str(find_executable(pkg, exe)), '--ros-args', '--params-file', str(pfile)],
             stdout=log, stderr=subprocess.STDOUT, env=env, process_group=0)
 
     def _dead(self):

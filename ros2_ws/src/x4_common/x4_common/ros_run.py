@@ -52,6 +52,15 @@ def _term_as_interrupt(*_):
     raise KeyboardInterrupt
 
 
+def _exit_if_orphaned():
+    """Launcher gone: exit now (spools are closed), skipping rclpy and Python teardown."""
+    parent = os.environ.get(PARENT_ENV)
+    if parent and str(os.getppid()) != parent:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(143)
+
+
 def run(node_factory, args=None):
     """
     Create the node, spin until Ctrl-C / SIGTERM / shutdown, always clean up.
@@ -73,6 +82,7 @@ def run(node_factory, args=None):
         sys.exit(2)
     except KeyboardInterrupt:        # Ctrl-C while starting (JIT warm-up): quiet exit
         ros_spool.close_all()
+        _exit_if_orphaned()
         rclpy.try_shutdown()
         sys.exit(130)
     executor = make_executor()
@@ -101,5 +111,6 @@ def run(node_factory, args=None):
         if close is not None:
             close()
         ros_spool.close_all()
+        _exit_if_orphaned()
         node.destroy_node()
         rclpy.try_shutdown()
