@@ -23,6 +23,7 @@ topic (JSON ``{"id", "topic", "type"}``); ``STATUS`` and ``TRAILER`` carry JSON 
 last record of a cleanly closed spool).
 """
 import json
+import os
 import struct
 import zlib
 
@@ -89,12 +90,22 @@ class SpoolWriter:
                 'stats': dict(self.stats)}
 
     def flush(self, status=True):
-        """Hand what is buffered to the OS (plus a STATUS record with the counts)."""
+        """
+        Hand what is buffered to the OS, plus a STATUS record with the counts.
+
+        The counts also go to ``<spool>.status.json`` (replaced atomically), so that a
+        monitor (bench/soak.py) can read them without parsing the spool.
+        """
         if self.closed or not self.dirty:
             return
         self.dirty = False
         if status:
-            self.f.write(_record(STATUS, 0, json.dumps(self.counts()).encode()))
+            counts = json.dumps(self.counts())
+            self.f.write(_record(STATUS, 0, counts.encode()))
+            tmp = self.path + '.status.tmp'
+            with open(tmp, 'w') as f:
+                f.write(counts)
+            os.replace(tmp, self.path + '.status.json')
         self.f.flush()
 
     def close(self):

@@ -32,8 +32,9 @@ from sensor_msgs.msg import Imu, JointState
 from x4_common.ros_params import declare, on_set_checker, Spec
 from x4_common.ros_qos import GRAPH_QOS as QOS
 from x4_common.ros_run import run
-from x4_common.ros_spool import create_publisher, create_subscription
+from x4_common.ros_spool import create_publisher, create_subscription, spool_of
 from x4_common.ros_time import ns_from_s, ns_from_stamp, s_from_ns, stamp
+from x4_common.timing import Lateness
 from x4_sim.disturbances import HandPushes, parse_schedule
 from x4_sim.dynamics import Plant
 from x4_sim.params import DEFAULT_PARAMS, PARAM_RANGES
@@ -126,7 +127,10 @@ class SimNode(Node):
             self.wait_since = time.monotonic()
             self.start_timer = self.create_timer(0.05, self._try_start)
         else:
-            self.create_timer(s_from_ns(self.clock_ns) / p['real_time_factor'], self._rt_tick)
+            tick_s = s_from_ns(self.clock_ns) / p['real_time_factor']
+            self.ticks = Lateness(ns_from_s(tick_s))
+            self.wall0_ns = None         # wall time of simulated t = 0 (the first tick)
+            self.create_timer(tick_s, self._rt_tick)
             self._publish_frame()
         self.get_logger().info(
             f"plant ready: dt {p['dt_s']} s, imu {p['imu_period_s']} s, truth "
@@ -216,8 +220,26 @@ class SimNode(Node):
     def _rt_tick(self):
         if self.end_ns and self.t_ns >= self.end_ns:
             return
+        now = time.monotonic_ns()
+        if self.wall0_ns is None:
+            self.wall0_ns = now - int(self.t_ns / self.p['real_time_factor'])
+        self.ticks.record(now - self.wall0_ns - int(self.t_ns / self.p['real_time_factor']))
         self._advance_to(self.t_ns + min(self.clock_ns, self.imu_ns))
         self._publish_frame()
+
+    def close(self):
+        """Real time: report how late the wall ticks were (log and the run's spool)."""
+        if self.p['lockstep']:
+            return
+        s = self.ticks.summary()
+        spool = spool_of(self)
+        if spool is not None:
+            spool.stats['wall_ticks'] = s
+        if s['events'] and not s['real_time_kept']:
+            self.get_logger().warn(
+                f"real time not kept: {s['late_by_more_than_a_period']} of {s['events']} "
+                f"wall ticks late by more than a period (p99 {s['p99_ms']} ms, max "
+                f"{s['max_ms']} ms)")
 
     # --- integration --------------------------------------------------------------------
     def _advance_to(self, t_target):
