@@ -23,8 +23,8 @@ topic (JSON ``{"id", "topic", "type"}``); ``STATUS`` and ``TRAILER`` carry JSON 
 last record of a cleanly closed spool).
 """
 import json
-import os
 import struct
+import time
 import zlib
 
 MAGIC = b'X4SPOOL1'
@@ -32,6 +32,7 @@ HEAD = struct.Struct('<IIHq')          # length, crc32, id, log time
 TOPIC, STATUS, TRAILER = 0xFFFF, 0xFFFE, 0xFFFD
 MAX_PAYLOAD = 1 << 26                  # 64 MiB: anything larger is corruption
 SUFFIX = '.x4spool'
+STATUS_FILE_S = 2.0                    # counts file refresh period [s of wall time]
 _TIME = struct.Struct('<iI')
 
 
@@ -62,6 +63,8 @@ class SpoolWriter:
         self.stats = {}
         self.closed = False
         self.dirty = False
+        self.status_f = None
+        self.status_t = -STATUS_FILE_S
 
     def topic_id(self, topic, type_name):
         """Register topic (once) and return its id."""
@@ -93,8 +96,9 @@ class SpoolWriter:
         """
         Hand what is buffered to the OS, plus a STATUS record with the counts.
 
-        The counts also go to ``<spool>.status.json`` (replaced atomically), so that a
-        monitor (bench/soak.py) can read them without parsing the spool.
+        At most every STATUS_FILE_S the counts also go to ``<spool>.status.json``
+        (rewritten in place), so that a monitor (bench/soak.py) can read them without
+        parsing the spool; a reader may catch it half-written and should retry.
         """
         if self.closed or not self.dirty:
             return
@@ -102,10 +106,15 @@ class SpoolWriter:
         if status:
             counts = json.dumps(self.counts())
             self.f.write(_record(STATUS, 0, counts.encode()))
-            tmp = self.path + '.status.tmp'
-            with open(tmp, 'w') as f:
-                f.write(counts)
-            os.replace(tmp, self.path + '.status.json')
+            now = time.monotonic()
+            if now - self.status_t >= STATUS_FILE_S:
+                self.status_t = now
+                if self.status_f is None:
+                    self.status_f = open(self.path + '.status.json', 'w')
+                self.status_f.seek(0)
+                self.status_f.write(counts)
+                self.status_f.truncate()
+                self.status_f.flush()
         self.f.flush()
 
     def close(self):
@@ -114,6 +123,8 @@ class SpoolWriter:
             return
         self.f.write(_record(TRAILER, 0, json.dumps(self.counts()).encode()))
         self.f.close()
+        if self.status_f is not None:
+            self.status_f.close()
         self.closed = True
 
 
