@@ -21,7 +21,7 @@ class Lateness:
         self.values.append(late_ns)
 
     def summary(self) -> dict:
-        """Return the JSON-able summary (see the class docstring)."""
+        """Return the JSON-able digest of the events (see the class docstring)."""
         if not self.values:
             return {'events': 0}
         v = np.asarray(self.values, dtype=float) / 1e6
