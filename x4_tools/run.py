@@ -44,10 +44,12 @@ def _args(argv):
     return ap.parse_args(argv)
 
 
-def _wall_ticks(summary):
-    """The plant's real-time tick lateness (x4_common/timing.py), None in lockstep."""
-    ticks = summary['node_stats'].get('x4_sim.x4spool', {}).get('wall_ticks')
-    return ticks if ticks and ticks['events'] else None
+def _real_time(summary):
+    """Real time: the plant's wall-tick and the tracker's record-delivery lateness."""
+    stats = summary['node_stats']
+    out = {'wall_ticks': stats.get('x4_sim.x4spool', {}).get('wall_ticks'),
+           'record_delivery': stats.get('x4_polhemus.x4spool', {}).get('record_delivery')}
+    return {k: v for k, v in out.items() if v and v['events']} or None
 
 
 def main(argv=None):
@@ -92,19 +94,19 @@ def main(argv=None):
         summary['metrics'] = metrics(data, sp)
         plot(data, out / 'plot.png', f"{sc['name']}: {sc['description']}"[:90], sp)
         summary['plot'] = 'plot.png'
-    ticks = summary['wall_ticks'] = _wall_ticks(summary)
+    real_time = summary['real_time'] = _real_time(summary)
     (out / 'summary.yaml').write_text(yaml.safe_dump(json.loads(json.dumps(summary))))
     print(f"done: {summary['sim_time_s']:.2f} s simulated; {summary['measured_sim_s']:.2f} s "
           f"of it in {summary['wall_time_s']:.2f} s wall "
           f"({summary['real_time_factor']:.1f}x real time), {summary['messages']} messages "
           f"-> {out / summary['bag']} (ROS_DOMAIN_ID {summary['ros_domain_id']})")
-    if ticks:
-        print(f"real time: {ticks['events']} wall ticks, lateness p50 {ticks['p50_ms']} ms, "
-              f"p99 {ticks['p99_ms']} ms, max {ticks['max_ms']} ms; "
-              f"{ticks['late_by_more_than_a_period']} late by more than a period")
-        if not ticks['real_time_kept']:
-            print('warning: real time was not kept (the machine was too busy); lockstep '
-                  'mode gives the same result under any load', file=sys.stderr)
+    for what, s in (real_time or {}).items():
+        print(f"real time, {what.replace('_', ' ')}: {s['events']} events, lateness p50 "
+              f"{s['p50_ms']} ms, p99 {s['p99_ms']} ms, max {s['max_ms']} ms; "
+              f"{s['late_by_more_than_a_period']} late by more than {s['period_ms']} ms")
+    if real_time and not real_time.get('wall_ticks', {'real_time_kept': 1})['real_time_kept']:
+        print('warning: real time was not kept (the machine was too busy); lockstep '
+              'mode gives the same result under any load', file=sys.stderr)
     if summary['lost']:
         print('error: messages were lost:\n  ' + '\n  '.join(summary['lost']),
               file=sys.stderr)

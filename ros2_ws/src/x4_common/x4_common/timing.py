@@ -31,3 +31,52 @@ class Lateness:
                 'p99_ms': round(float(np.percentile(v, 99)), 4),
                 'max_ms': round(float(v.max()), 4), 'late_by_more_than_a_period': late,
                 'real_time_kept': late == 0}
+
+
+class SimToWall:
+    """
+    Map simulated time to the wall clock (CLOCK_MONOTONIC) from /clock arrivals.
+
+    The plant publishes /clock(t) when, by its wall timer, t is now (real-time mode), so
+    each arrival (t_i, w_i) says "t_i was at most w_i".  ``wall_of(t)`` projects the last
+    ``window`` arrivals to t and takes the earliest: min_i w_i + (t - t_i) / rtf, which
+    removes the delivery delay of all but the fastest message and extrapolates over
+    tens of ms only.  The real-time factor rtf is the slope over the longest baseline
+    seen, counted from the first arrival 0.5 s after the first one (a burst of history
+    replayed to a late subscriber does not count), and 1.0 until 1 s of baseline.
+    """
+
+    def __init__(self, window=20):
+        self.window = window
+        self.recent = []
+        self.t0 = None
+        self.first = None
+        self.rtf = 1.0
+
+    def observe(self, sim_ns, wall_ns):
+        """Add one /clock arrival (simulated value, wall arrival) [ns]."""
+        if self.recent and sim_ns <= self.recent[-1][0]:
+            return                       # repeated or older value
+        if self.t0 is None:
+            self.t0 = wall_ns
+        if self.first is None:
+            if wall_ns - self.t0 > 500_000_000:
+                self.first = (sim_ns, wall_ns)
+        elif wall_ns - self.first[1] > 1_000_000_000:
+            self.rtf = (sim_ns - self.first[0]) / (wall_ns - self.first[1])
+        self.recent.append((sim_ns, wall_ns))
+        del self.recent[:-self.window]
+
+    @property
+    def ready(self) -> bool:
+        """Tell whether a /clock message has arrived."""
+        return bool(self.recent)
+
+    @property
+    def first_sim_ns(self):
+        """Return the simulated value of the oldest arrival kept (None before any)."""
+        return self.recent[0][0] if self.recent else None
+
+    def wall_of(self, sim_ns) -> float:
+        """Wall instant [ns] of the simulated instant sim_ns."""
+        return min(w + (sim_ns - t) / self.rtf for t, w in self.recent)

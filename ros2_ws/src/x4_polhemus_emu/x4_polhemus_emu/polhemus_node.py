@@ -17,24 +17,29 @@ publishes, at the delivery instant (sampling + processing + serial time):
   record), with range, latency and counters.
 
 In lockstep the two messages are published as soon as the sample is taken (their
-stamps already say when the PC gets them); in real time they are held until the
-simulated clock reaches the delivery instant.  A truth message with a NaN/inf entry is
-rejected and logged, and that sample is skipped.
+stamps already say when the PC gets them); in real time they are held until the wall
+instant of the delivery time (x4_common/timing.py SimToWall, from /clock arrivals) by a
+one-shot steady timer, and their lateness is measured (log and run summary).  A truth
+message with a NaN/inf entry is rejected and logged, and that sample is skipped.
 """
 from collections import deque
+import time
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry
 import numpy as np
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
+from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import TimeReference
 
 from x4_common.ros_params import declare, Spec
 from x4_common.ros_qos import GRAPH_QOS as QOS
 from x4_common.ros_run import run
-from x4_common.ros_spool import create_publisher, create_subscription
+from x4_common.ros_spool import create_publisher, create_subscription, spool_of
 from x4_common.ros_time import ns_from_s, ns_from_stamp, stamp
+from x4_common.timing import Lateness, SimToWall
 from x4_polhemus_emu.fastrak_model import (DEFAULT_PARAMS, make_model, MODELS,
                                            STATUS_HEMISPHERE_FLIP, STATUS_NO_RECORD,
                                            STATUS_OUTSIDE_WORKSPACE)
@@ -106,7 +111,13 @@ class PolhemusNode(Node):
         self.pub_diag = create_publisher(self, DiagnosticArray, 'x4/polhemus/diagnostics', QOS)
         create_subscription(self, Odometry, 'x4/truth/odom', self.on_truth, QOS)
         if not p['lockstep']:
-            self.create_timer(0.001, self._flush)    # on the simulated clock
+            self.sim_to_wall = SimToWall()
+            self.delivery = Lateness(1_000_000)       # late by more than 1 ms: counted
+            self.steady = Clock(clock_type=ClockType.STEADY_TIME)
+            self.timer = None
+            self.before_clock = 0                     # records sampled before any /clock
+            self.clock_since = None
+            self.create_subscription(ClockMsg, '/clock', self._on_clock, QOS)
         self.get_logger().info(f"tracker ready: '{p['model']}', period {p['sample_period_s']} s, "
                                f'latency {self.model.latency_s * 1e3:.2f} ms')
 
@@ -143,6 +154,7 @@ class PolhemusNode(Node):
             self._send(pose, rx)
         else:
             self.pending.append((delivery, pose, rx))
+            self._arm()
         self._diagnostics(t_ns, status, float(meas['range_m'][0]))
 
     def _send(self, pose, rx):
@@ -150,11 +162,46 @@ class PolhemusNode(Node):
             self.pub_pose.publish(pose)
         self.pub_rx.publish(rx)
 
+    # --- real time: records leave at the wall instant of their delivery time ----------
+    def _on_clock(self, msg):
+        self.sim_to_wall.observe(ns_from_stamp(msg.clock), time.monotonic_ns())
+        if self.clock_since is None:
+            self.clock_since = self.sim_to_wall.first_sim_ns
+        self._arm()
+
+    def _arm(self):
+        """One steady one-shot timer for the first pending record."""
+        if self.timer is not None or not self.pending or not self.sim_to_wall.ready:
+            return
+        due = self.sim_to_wall.wall_of(self.pending[0][0])
+        self.timer = self.create_timer(max(0.0, (due - time.monotonic_ns()) * 1e-9),
+                                       self._flush, clock=self.steady)
+
     def _flush(self):
-        now = self.get_clock().now().nanoseconds
-        while self.pending and self.pending[0][0] <= now:
-            _, pose, rx = self.pending.popleft()
+        self.destroy_timer(self.timer)
+        self.timer = None
+        now = time.monotonic_ns()
+        while self.pending and self.sim_to_wall.wall_of(self.pending[0][0]) <= now:
+            delivery, pose, rx = self.pending.popleft()
             self._send(pose, rx)
+            if ns_from_stamp(rx.time_ref) < self.clock_since:
+                self.before_clock += 1       # start-up: no /clock to time it by yet
+            else:
+                self.delivery.record(time.monotonic_ns() - self.sim_to_wall.wall_of(delivery))
+        self._arm()
+
+    def close(self):
+        """Real time: report the records' delivery lateness (log and the run's spool)."""
+        if self.p['lockstep']:
+            return
+        s = dict(self.delivery.summary(), before_first_clock=self.before_clock)
+        spool = spool_of(self)
+        if spool is not None:
+            spool.stats['record_delivery'] = s
+        if s['events']:
+            self.get_logger().info(
+                f"record delivery lateness: p50 {s['p50_ms']} ms, p99 {s['p99_ms']} ms, "
+                f"max {s['max_ms']} ms over {s['events']} records")
 
     def _count(self, status):
         c = self.counts

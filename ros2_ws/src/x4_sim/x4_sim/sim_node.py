@@ -130,8 +130,9 @@ class SimNode(Node):
             tick_s = s_from_ns(self.clock_ns) / p['real_time_factor']
             self.ticks = Lateness(ns_from_s(tick_s))
             self.wall0_ns = None         # wall time of simulated t = 0 (the first tick)
+            self.end_published = False
             self.create_timer(tick_s, self._rt_tick)
-            self._publish_frame()
+            self._publish_frame(clock=False)         # /clock(0): at the first tick
         self.get_logger().info(
             f"plant ready: dt {p['dt_s']} s, imu {p['imu_period_s']} s, truth "
             f"{p['truth_period_s']} s, {len(schedule)} hand pushes, "
@@ -218,14 +219,25 @@ class SimNode(Node):
 
     # --- real time ----------------------------------------------------------------------
     def _rt_tick(self):
+        """
+        One wall tick: /clock(t) now (t is now by this timer), then integrate one tick.
+
+        So the simulated clock never runs ahead of the wall: a node that waits for the
+        clock to reach t acts at t's wall instant (x4_common/timing.py SimToWall).
+        """
         if self.end_ns and self.t_ns >= self.end_ns:
+            if not self.end_published:
+                self.end_published = True
+                self.pub_clock.publish(Clock(clock=stamp(self.t_ns)))
             return
         now = time.monotonic_ns()
         if self.wall0_ns is None:
             self.wall0_ns = now - int(self.t_ns / self.p['real_time_factor'])
         self.ticks.record(now - self.wall0_ns - int(self.t_ns / self.p['real_time_factor']))
+        if self.t_ns % self.clock_ns == 0:
+            self.pub_clock.publish(Clock(clock=stamp(self.t_ns)))
         self._advance_to(self.t_ns + min(self.clock_ns, self.imu_ns))
-        self._publish_frame()
+        self._publish_frame(clock=False)
 
     def close(self):
         """Real time: report how late the wall ticks were (log and the run's spool)."""
@@ -264,12 +276,12 @@ class SimNode(Node):
                 self._publish_odom()
                 self._publish_disturbance()
 
-    def _publish_frame(self):
+    def _publish_frame(self, clock=True):
         """Publish /clock and, at imu instants, the imu sample (and odom at t = 0)."""
         if self.t_ns == 0:
             self._publish_odom()
         end = self.end_ns and self.t_ns >= self.end_ns
-        if self.t_ns % self.clock_ns == 0 or end:
+        if clock and (self.t_ns % self.clock_ns == 0 or end):
             self.pub_clock.publish(Clock(clock=stamp(self.t_ns)))
         if end:
             self.get_logger().info(f'end time {s_from_ns(self.end_ns)} s reached')
