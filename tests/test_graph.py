@@ -81,3 +81,9 @@ def test_real_time_mode_runs_at_wall_speed(launch):
     data = load(p.out / 'bag')
     assert len(data['channels']) > 150          # the PC flew it, every 17 ms
     assert data['truth'][:, 3].max() > 0.02     # and it left the floor
+    # Real time is measured, not assumed: tick and record-delivery lateness are reported.
+    rt = s['real_time']
+    for key in ('wall_ticks', 'record_delivery'):
+        assert rt[key]['events'] > 100, rt
+        assert {'p50_ms', 'p99_ms', 'max_ms', 'late_by_more_than_a_period'} <= set(rt[key])
+    assert s['lost'] == []
