@@ -136,15 +136,22 @@ def test_channel_mode_switch_at_run_time(ros):
 
 
 def test_controller_fed_from_a_bag(ros):
-    """The PC alone, driven by the tracker topics of a reference bag (x4_tools.replay)."""
+    """
+    The PC alone, driven by the tracker topics of a reference bag (x4_tools.replay).
+
+    The replay offers the QoS recorded in the bag's metadata, as ``ros2 bag play`` does;
+    the PC's subscribers accept it.
+    """
     import sys
     from graph_helpers import ROOT
-    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
     from sensor_msgs.msg import Joy
-    qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    from x4_common.ros_qos import subscription_qos
+    from x4_tools.bagdata import offered_qos
+    recorded = offered_qos(ROOT / 'bags' / 'hover_ns' / 'bag')
+    assert recorded['/x4/polhemus/pose'][0].durability.name == 'TRANSIENT_LOCAL'
     got = []
-    sub = ros.create_subscription(Joy, '/x4/pc/channels', got.append, qos)
+    sub = ros.create_subscription(Joy, '/x4/pc/channels', got.append,
+                                  subscription_qos('/x4/pc/channels'))
     p = _start(ros, 'x4_control', 'controller_node', '-p', 'use_sim_time:=true')
     assert _spin_until(ros, lambda: 'x4_controller' in ros.get_node_names())
     r = subprocess.Popen([sys.executable, '-m', 'x4_tools.replay',

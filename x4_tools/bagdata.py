@@ -39,6 +39,17 @@ def raw_messages(bag_dir):
     return out
 
 
+def offered_qos(bag_dir):
+    """{topic: [rosbags Qos, ...]}: the publishers' QoS the bag's metadata records."""
+    try:
+        with AnyReader([Path(bag_dir)], default_typestore=get_typestore(Stores.ROS2_JAZZY)) \
+                as reader:
+            return {c.topic: list(getattr(c.ext, 'offered_qos_profiles', []) or [])
+                    for c in reader.connections}
+    except Exception as e:
+        raise BagError(f'cannot read bag {bag_dir}: {e}') from None
+
+
 def load(bag_dir):
     """Arrays of the main topics (see the module docstring)."""
     acc = {k: [] for k in ('truth', 'tracker', 'channels', 'motors', 'disturbance')}

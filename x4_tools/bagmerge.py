@@ -30,6 +30,7 @@ from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
 from rosbags.typesys import get_typestore, Stores
 
 from x4_common.spool import read_spool, SUFFIX
+from x4_common.topics import PROFILES, qos_class
 from x4_tools.recorder import TOPICS
 
 
@@ -60,6 +61,25 @@ def spool_files(spool_dir):
     return sorted(Path(spool_dir).glob(f'*{SUFFIX}'))
 
 
+def offered_qos(topic):
+    """
+    The publishers' QoS of a graph topic as rosbag2 Jazzy stores it (metadata v9).
+
+    ``ros2 bag play`` offers these, so a node's subscriber matches the player as it
+    matched the publisher (an empty list, rosbag2's "unknown", makes the player offer
+    volatile, which a transient-local subscriber refuses: ros2/rosbag2#1237).
+    """
+    from rosbags.interfaces import (Qos, QosDurability, QosHistory, QosLiveliness,
+                                    QosReliability, QosTime)
+    p = PROFILES[qos_class(topic)]
+    zero = QosTime(sec=0, nsec=0)
+    return [Qos(history=QosHistory.KEEP_LAST, depth=p['depth'],
+                reliability=QosReliability.RELIABLE,
+                durability=QosDurability[p['durability'].upper()], deadline=zero,
+                lifespan=zero, liveliness=QosLiveliness.AUTOMATIC,
+                liveliness_lease_duration=zero, avoid_ros_namespace_conventions=False)]
+
+
 def open_writer(path, topics):
     """A rosbags MCAP writer with a connection per topic (in ``topics`` order)."""
     writer = Writer(path, version=9, storage_plugin=StoragePlugin.MCAP)
@@ -68,7 +88,8 @@ def open_writer(path, topics):
     writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
     writer.open()
     store = get_typestore(Stores.ROS2_JAZZY)
-    conns = {t: writer.add_connection(t, ty, typestore=store) for t, ty in topics.items()}
+    conns = {t: writer.add_connection(t, ty, typestore=store, offered_qos_profiles=(
+        offered_qos(t) if t in TOPICS else [])) for t, ty in topics.items()}
     return writer, conns
 
 

@@ -55,14 +55,16 @@ def _background():
         os.nice(10)
 
 
-# Lockstep start: the plant waits for these subscriber counts (its peers).
-WAIT_TOPICS = ['/x4/imu:1', '/x4/truth/odom:1']
+# Start (both modes): the plant waits for these subscriber counts (its peers; in real time
+# nothing would replay what was published before they matched).
+WAIT_TOPICS = ['/x4/imu:1', '/x4/truth/odom:1', '/clock:1']   # /clock: this process
 # Topics no node of the run publishes: recorded over DDS by this process (best effort).
 DDS_TOPICS = ['/x4/pilot/sticks']
 # Domain ids the launcher hands out, one per concurrent run (locks in DOMAIN_LOCKS).
 DOMAIN_RANGE = range(1, 96)
 DOMAIN_LOCKS = Path(os.environ.get('TMPDIR', '/tmp'))
 QUIET_S = 1.0    # end of run: the spools have not grown for this long [s]
+STALL_S = 60.0   # the simulated clock has not moved for this long: the run failed [s]
 
 
 class RunError(RuntimeError):
@@ -260,15 +262,22 @@ class Run:
     def _monitor(self, executor, recorder, t_wall0):
         end_ns = int(round(self.sc['duration_s'] * 1e9))
         t_start, sim0, t_first = None, 0, None
-        # Real time: a late subscriber gets the /clock history at once; measure from 0.5 s
-        # later.  Lockstep: the plant starts only once its peers are subscribed.
-        skip = 0.0 if self.sc['mode'] == 'lockstep' else 0.5
+        # /clock is volatile (no history): measure from its first message.
+        skip = 0.0
         last_print = 0.0
         sim_ns = 0
+        moved = (0, time.monotonic())            # (clock value, when it last changed)
         while True:
             executor.spin_once(timeout_sec=0.05)
             now = time.monotonic()
             sim_ns = recorder.clock_ns
+            if sim_ns != moved[0]:
+                moved = (sim_ns, now)
+            elif now - moved[1] > STALL_S:
+                self.stop_reason = (f'stalled: the simulated clock stayed at {sim_ns / 1e9:.3f} '
+                                    f's for {STALL_S:.0f} s (see logs/)')
+                print(f'\n{self.stop_reason}', flush=True)
+                break
             if t_first is None and sim_ns > 0:
                 t_first = now
             if t_start is None and sim_ns > 0 and now - t_first >= skip:

@@ -7,25 +7,12 @@ only to what no node of the run spools (``/x4/pilot/sticks`` from an outside pil
 raw and without deserializing, and follows ``/clock`` for the launcher's progress.  Its
 log times are the messages' own stamps, as for the spooled topics.
 """
-from x4_common.ros_qos import GRAPH_QOS as QOS
+from x4_common.ros_qos import subscription_qos
 from x4_common.spool import cdr_stamp_ns  # noqa: F401  (re-exported for the tools)
+from x4_common.topics import RECORDED, type_of
 
-# The graph's topics and types (docs/ARCHITECTURE.md).
-TOPICS = {
-    '/clock': 'rosgraph_msgs/msg/Clock',
-    '/x4/truth/odom': 'nav_msgs/msg/Odometry',
-    '/x4/imu': 'sensor_msgs/msg/Imu',
-    '/x4/motors': 'sensor_msgs/msg/JointState',
-    '/x4/disturbance': 'geometry_msgs/msg/WrenchStamped',
-    '/x4/polhemus/pose': 'geometry_msgs/msg/PoseStamped',
-    '/x4/polhemus/rx': 'sensor_msgs/msg/TimeReference',
-    '/x4/polhemus/diagnostics': 'diagnostic_msgs/msg/DiagnosticArray',
-    '/x4/pc/channels': 'sensor_msgs/msg/Joy',
-    '/x4/pc/diagnostics': 'diagnostic_msgs/msg/DiagnosticArray',
-    '/x4/pilot/sticks': 'sensor_msgs/msg/Joy',
-    '/x4/rc/frame': 'sensor_msgs/msg/Joy',
-    '/x4/rc/diagnostics': 'diagnostic_msgs/msg/DiagnosticArray',
-}
+# The graph's recorded topics and their types (x4_common/topics.py).
+TOPICS = {t: type_of(t) for t in RECORDED}
 
 
 def load_type(name):
@@ -41,10 +28,11 @@ class Recorder:
     def __init__(self, node, topics=()):
         self.messages = []
         self.clock_ns = 0
-        self.subs = [node.create_subscription(load_type(TOPICS[t]), t, self._cb(t), QOS,
-                                              raw=True) for t in topics]
+        self.subs = [node.create_subscription(load_type(TOPICS[t]), t, self._cb(t),
+                                              subscription_qos(t), raw=True) for t in topics]
         self.subs.append(node.create_subscription(load_type(TOPICS['/clock']), '/clock',
-                                                  self._on_clock, QOS, raw=True))
+                                                  self._on_clock, subscription_qos('/clock'),
+                                                  raw=True))
 
     def _on_clock(self, data):
         self.clock_ns = max(self.clock_ns, cdr_stamp_ns(data))

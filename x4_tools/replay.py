@@ -10,15 +10,33 @@ some topics, e.g. the tracker's output to drive a PC alone:
     python -m x4_tools.replay bags/hover_ns/bag --topics /clock /x4/polhemus/pose \\
         /x4/polhemus/rx
 
-(On a full ROS 2 install ``ros2 bag play bags/hover_ns/bag`` does the same.)  A bag
-that cannot be read is refused with exit code 2 and the reason.
+Each topic is offered with the QoS the bag's metadata records for it (what ``ros2 bag
+play`` does on a full ROS 2 install); a topic recorded without one is offered rosbag2's
+default (reliable, volatile).  A bag that cannot be read is refused with exit code 2
+and the reason.
 """
 import argparse
 import sys
 import time
 
-from x4_tools.bagdata import BagError, raw_messages
+from x4_tools.bagdata import BagError, offered_qos, raw_messages
 from x4_tools.recorder import load_type, TOPICS
+
+
+def to_rclpy(profiles):
+    """The first recorded QoS profile as an rclpy QoSProfile (rosbag2's default if none)."""
+    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+    if not profiles:
+        return QoSProfile(depth=10)
+    q = profiles[0]
+    keep_all = q.history.name == 'KEEP_ALL'
+    return QoSProfile(
+        history=HistoryPolicy.KEEP_ALL if keep_all else HistoryPolicy.KEEP_LAST,
+        depth=max(1, q.depth),
+        reliability=(ReliabilityPolicy.BEST_EFFORT if q.reliability.name == 'BEST_EFFORT'
+                     else ReliabilityPolicy.RELIABLE),
+        durability=(DurabilityPolicy.TRANSIENT_LOCAL if q.durability.name == 'TRANSIENT_LOCAL'
+                    else DurabilityPolicy.VOLATILE))
 
 
 def main(argv=None):
@@ -37,6 +55,7 @@ def main(argv=None):
         return 2
     try:
         msgs = raw_messages(a.bag)
+        qos = offered_qos(a.bag)
     except BagError as e:
         print(f'error: {e}', file=sys.stderr)
         return 2
@@ -47,10 +66,9 @@ def main(argv=None):
         print(f'error: not in the bag: {unknown}; it has {topics}', file=sys.stderr)
         return 2
     import rclpy
-    from x4_common.ros_qos import GRAPH_QOS
     rclpy.init()
     node = rclpy.create_node('x4_replay')
-    pubs = {t: node.create_publisher(load_type(TOPICS[t]), t, GRAPH_QOS)
+    pubs = {t: node.create_publisher(load_type(TOPICS[t]), t, to_rclpy(qos.get(t)))
             for t in wanted if t in TOPICS}
     sent = 0
     try:

@@ -111,7 +111,7 @@ def main(argv=None):
         print('error: messages were lost:\n  ' + '\n  '.join(summary['lost']),
               file=sys.stderr)
         return 1
-    if summary['unprocessed'] and not summary.get('stopped'):
+    if summary['unprocessed'] and not summary.get('stopped') and sc['mode'] == 'lockstep':
         print('warning: the run ended before every message was taken:\n  '
               + '\n  '.join(summary['unprocessed']), file=sys.stderr)
     if 'metrics' in summary:

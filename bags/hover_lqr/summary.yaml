@@ -1,4 +1,6 @@
-bag: /work/main/bags/hover_lqr/bag
+bag: bag
+lost: []
+measured_sim_s: 139.9
 messages: 55547
 metrics:
   duration_s: 139.995
@@ -17,10 +19,52 @@ metrics:
   - 0.018883686702329573
   samples: 8236
   time_outside_workspace_s: 0.0
-plot: /work/main/bags/hover_lqr/plot.png
-real_time_factor: 5.471480300729517
+mode: lockstep
+node_stats: {}
+plot: plot.png
+real_time: null
+real_time_factor: 10.95969518566102
+ros_domain_id: 1
 scenario: hover_lqr
 sim_time_s: 140.0
 stopped: null
-total_wall_s: 30.58748632700008
-wall_time_s: 25.587225450000005
+topics:
+  /clock:
+    published: 1401
+    recorded: 1401
+  /x4/disturbance:
+    published: 418
+    recorded: 418
+  /x4/imu:
+    published: 7000
+    recorded: 7000
+  /x4/motors:
+    published: 7000
+    recorded: 7000
+  /x4/pc/channels:
+    published: 8236
+    recorded: 8236
+  /x4/pc/diagnostics:
+    published: 140
+    recorded: 140
+  /x4/polhemus/diagnostics:
+    published: 140
+    recorded: 140
+  /x4/polhemus/pose:
+    published: 8236
+    recorded: 8236
+  /x4/polhemus/rx:
+    published: 8236
+    recorded: 8236
+  /x4/rc/diagnostics:
+    published: 142
+    recorded: 142
+  /x4/rc/frame:
+    published: 6362
+    recorded: 6362
+  /x4/truth/odom:
+    published: 8236
+    recorded: 8236
+total_wall_s: 17.384410011
+unprocessed: []
+wall_time_s: 12.764953552999941

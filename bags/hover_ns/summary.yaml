@@ -1,4 +1,6 @@
-bag: /work/main/bags/hover_ns/bag
+bag: bag
+lost: []
+measured_sim_s: 139.9
 messages: 55547
 metrics:
   duration_s: 139.995
@@ -17,10 +19,52 @@ metrics:
   - 0.018835489015027393
   samples: 8236
   time_outside_workspace_s: 0.0
-plot: /work/main/bags/hover_ns/plot.png
-real_time_factor: 5.851238314202847
+mode: lockstep
+node_stats: {}
+plot: plot.png
+real_time: null
+real_time_factor: 12.171451204307196
+ros_domain_id: 1
 scenario: hover_ns
 sim_time_s: 140.0
 stopped: null
-total_wall_s: 31.47279987999991
-wall_time_s: 23.926559214000008
+topics:
+  /clock:
+    published: 1401
+    recorded: 1401
+  /x4/disturbance:
+    published: 418
+    recorded: 418
+  /x4/imu:
+    published: 7000
+    recorded: 7000
+  /x4/motors:
+    published: 7000
+    recorded: 7000
+  /x4/pc/channels:
+    published: 8236
+    recorded: 8236
+  /x4/pc/diagnostics:
+    published: 140
+    recorded: 140
+  /x4/polhemus/diagnostics:
+    published: 140
+    recorded: 140
+  /x4/polhemus/pose:
+    published: 8236
+    recorded: 8236
+  /x4/polhemus/rx:
+    published: 8236
+    recorded: 8236
+  /x4/rc/diagnostics:
+    published: 142
+    recorded: 142
+  /x4/rc/frame:
+    published: 6362
+    recorded: 6362
+  /x4/truth/odom:
+    published: 8236
+    recorded: 8236
+total_wall_s: 15.910938720000104
+unprocessed: []
+wall_time_s: 11.494110082000134

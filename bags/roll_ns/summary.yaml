@@ -1,4 +1,6 @@
-bag: /work/main/bags/roll_ns/bag
+bag: bag
+lost: []
+measured_sim_s: 109.9
 messages: 40577
 metrics:
   duration_s: 109.99
@@ -17,10 +19,52 @@ metrics:
   - 0.1371839256356982
   samples: 6471
   time_outside_workspace_s: 48.77299999999845
-plot: /work/main/bags/roll_ns/plot.png
-real_time_factor: 6.123745450579516
+mode: lockstep
+node_stats: {}
+plot: plot.png
+real_time: null
+real_time_factor: 13.041509112692472
+ros_domain_id: 1
 scenario: roll_ns
 sim_time_s: 110.0
 stopped: null
-total_wall_s: 24.52414832499926
-wall_time_s: 17.962862905999827
+topics:
+  /clock:
+    published: 1101
+    recorded: 1101
+  /x4/disturbance:
+    published: 60
+    recorded: 60
+  /x4/imu:
+    published: 5500
+    recorded: 5500
+  /x4/motors:
+    published: 5500
+    recorded: 5500
+  /x4/pc/channels:
+    published: 6471
+    recorded: 6471
+  /x4/pc/diagnostics:
+    published: 111
+    recorded: 111
+  /x4/polhemus/diagnostics:
+    published: 112
+    recorded: 112
+  /x4/polhemus/pose:
+    published: 3669
+    recorded: 3669
+  /x4/polhemus/rx:
+    published: 6471
+    recorded: 6471
+  /x4/rc/diagnostics:
+    published: 112
+    recorded: 112
+  /x4/rc/frame:
+    published: 4999
+    recorded: 4999
+  /x4/truth/odom:
+    published: 6471
+    recorded: 6471
+total_wall_s: 15.63015993900035
+unprocessed: []
+wall_time_s: 8.426938865000011

@@ -22,7 +22,22 @@ rosbag2_bagfile_information:
   - message_count: 1401
     topic_metadata:
       name: /clock
-      offered_qos_profiles: []
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 0
+          sec: 0
+        depth: 10
+        durability: volatile
+        history: keep_last
+        lifespan:
+          nsec: 0
+          sec: 0
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 0
+          sec: 0
+        reliability: reliable
       serialization_format: cdr
       type: rosgraph_msgs/msg/Clock
       type_description_hash: 
@@ -30,7 +45,22 @@ rosbag2_bagfile_information:
   - message_count: 8236
     topic_metadata:
       name: /x4/truth/odom
-      offered_qos_profiles: []
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 0
+          sec: 0
+        depth: 1000
+        durability: transient_local
+        history: keep_last
+        lifespan:
+          nsec: 0
+          sec: 0
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 0
+          sec: 0
+        reliability: reliable
       serialization_format: cdr
       type: nav_msgs/msg/Odometry
       type_description_hash: 
@@ -38,7 +68,22 @@ rosbag2_bagfile_information:
   - message_count: 7000
     topic_metadata:
       name: /x4/imu
-      offered_qos_profiles: []
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 0
+          sec: 0
+        depth: 1000
+        durability: transient_local
+        history: keep_last
+        lifespan:
+          nsec: 0
+          sec: 0
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 0
+          sec: 0
+        reliability: reliable
       serialization_format: cdr
       type: sensor_msgs/msg/Imu
       type_description_hash: 
@@ -46,7 +91,22 @@ rosbag2_bagfile_information:
   - message_count: 7000
     topic_metadata:
       name: /x4/motors
-      offered_qos_profiles: []
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 0
+          sec: 0
+        depth: 1000
+        durability: transient_local
+        history: keep_last
+        lifespan:
+          nsec: 0
+          sec: 0
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 0
+          sec: 0
+        reliability: reliable
       serialization_format: cdr
       type: sensor_msgs/msg/JointState
       type_description_hash: 
@@ -54,7 +114,22 @@ rosbag2_bagfile_information:
   - message_count: 418
     topic_metadata:
       name: /x4/disturbance
-      offered_qos_profiles: []
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 0
+          sec: 0
+        depth: 1000
+        durability: transient_local
+        history: keep_last
+        lifespan:
+          nsec: 0
+          sec: 0
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 0
+          sec: 0
+        reliability: reliable
       serialization_format: cdr
       type: geometry_msgs/msg/WrenchStamped
       type_description_hash: 
@@ -62,7 +137,22 @@ rosbag2_bagfile_information:
   - message_count: 8236
     topic_metadata:
       name: /x4/polhemus/pose
-      offered_qos_profiles: []
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 0
+          sec: 0
+        depth: 1000
+        durability: transient_local
+        history: keep_last
+        lifespan:
+          nsec: 0
+          sec: 0
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 0
+          sec: 0
+        reliability: reliable
       serialization_format: cdr
       type: geometry_msgs/msg/PoseStamped
       type_description_hash: 
@@ -70,7 +160,22 @@ rosbag2_bagfile_information:
   - message_count: 8236
     topic_metadata:
       name: /x4/polhemus/rx
-      offered_qos_profiles: []
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 0
+          sec: 0
+        depth: 1000
+        durability: transient_local
+        history: keep_last
+        lifespan:
+          nsec: 0
+          sec: 0
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 0
+          sec: 0
+        reliability: reliable
       serialization_format: cdr
       type: sensor_msgs/msg/TimeReference
       type_description_hash: 
@@ -78,7 +183,22 @@ rosbag2_bagfile_information:
   - message_count: 140
     topic_metadata:
       name: /x4/polhemus/diagnostics
-      offered_qos_profiles: []
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 0
+          sec: 0
+        depth: 10
+        durability: volatile
+        history: keep_last
+        lifespan:
+          nsec: 0
+          sec: 0
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 0
+          sec: 0
+        reliability: reliable
       serialization_format: cdr
       type: diagnostic_msgs/msg/DiagnosticArray
       type_description_hash: 
@@ -86,7 +206,22 @@ rosbag2_bagfile_information:
   - message_count: 8236
     topic_metadata:
       name: /x4/pc/channels
-      offered_qos_profiles: []
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 0
+          sec: 0
+        depth: 1000
+        durability: transient_local
+        history: keep_last
+        lifespan:
+          nsec: 0
+          sec: 0
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 0
+          sec: 0
+        reliability: reliable
       serialization_format: cdr
       type: sensor_msgs/msg/Joy
       type_description_hash: 
@@ -94,7 +229,22 @@ rosbag2_bagfile_information:
   - message_count: 140
     topic_metadata:
       name: /x4/pc/diagnostics
-      offered_qos_profiles: []
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 0
+          sec: 0
+        depth: 10
+        durability: volatile
+        history: keep_last
+        lifespan:
+          nsec: 0
+          sec: 0
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 0
+          sec: 0
+        reliability: reliable
       serialization_format: cdr
       type: diagnostic_msgs/msg/DiagnosticArray
       type_description_hash: 
@@ -102,7 +252,22 @@ rosbag2_bagfile_information:
   - message_count: 0
     topic_metadata:
       name: /x4/pilot/sticks
-      offered_qos_profiles: []
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 0
+          sec: 0
+        depth: 10
+        durability: volatile
+        history: keep_last
+        lifespan:
+          nsec: 0
+          sec: 0
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 0
+          sec: 0
+        reliability: reliable
       serialization_format: cdr
       type: sensor_msgs/msg/Joy
       type_description_hash: 
@@ -110,7 +275,22 @@ rosbag2_bagfile_information:
   - message_count: 6362
     topic_metadata:
       name: /x4/rc/frame
-      offered_qos_profiles: []
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 0
+          sec: 0
+        depth: 1000
+        durability: transient_local
+        history: keep_last
+        lifespan:
+          nsec: 0
+          sec: 0
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 0
+          sec: 0
+        reliability: reliable
       serialization_format: cdr
       type: sensor_msgs/msg/Joy
       type_description_hash: 
@@ -118,7 +298,22 @@ rosbag2_bagfile_information:
   - message_count: 142
     topic_metadata:
       name: /x4/rc/diagnostics
-      offered_qos_profiles: []
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 0
+          sec: 0
+        depth: 10
+        durability: volatile
+        history: keep_last
+        lifespan:
+          nsec: 0
+          sec: 0
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 0
+          sec: 0
+        reliability: reliable
       serialization_format: cdr
       type: diagnostic_msgs/msg/DiagnosticArray
       type_description_hash: 

@@ -14,5 +14,6 @@ x4_sim:
     - 0.0
     lockstep: true
     lockstep_wait_topics:
-    - /x4/imu:2
-    - /x4/truth/odom:2
+    - /x4/imu:1
+    - /x4/truth/odom:1
+    - /clock:1

@@ -15,6 +15,7 @@ from pathlib import Path
 
 from rclpy.serialization import serialize_message
 
+from x4_common.ros_qos import publisher_qos, subscription_qos
 from x4_common.spool import SpoolWriter, SUFFIX
 
 SPOOL_ENV = 'X4_SPOOL_DIR'
@@ -57,15 +58,31 @@ class SpoolingPublisher:
         return getattr(self.pub, name)
 
 
-def create_publisher(node, msg_type, topic, qos):
-    """node.create_publisher, spooled when X4_SPOOL_DIR is set."""
+def _resolved(node, topic):
+    return node.resolve_topic_name(topic)
+
+
+def _lockstep(node):
+    return node.has_parameter('lockstep') and bool(node.get_parameter('lockstep').value)
+
+
+def create_publisher(node, msg_type, topic, qos=None):
+    """node.create_publisher with the topic's QoS (ros_qos), spooled if X4_SPOOL_DIR is set."""
+    if qos is None:
+        qos = publisher_qos(_resolved(node, topic))
     pub = node.create_publisher(msg_type, topic, qos)
     spool = spool_of(node)
     return pub if spool is None else SpoolingPublisher(pub, spool, msg_type)
 
 
-def create_subscription(node, msg_type, topic, callback, qos):
-    """node.create_subscription, counting what it takes when X4_SPOOL_DIR is set."""
+def create_subscription(node, msg_type, topic, callback, qos=None):
+    """
+    node.create_subscription with the topic's QoS, counting what it takes when spooling.
+
+    The QoS (ros_qos.subscription_qos) depends on the node's ``lockstep`` parameter.
+    """
+    if qos is None:
+        qos = subscription_qos(_resolved(node, topic), _lockstep(node))
     spool = spool_of(node)
     if spool is None:
         return node.create_subscription(msg_type, topic, callback, qos)

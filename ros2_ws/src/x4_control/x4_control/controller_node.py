@@ -26,7 +26,6 @@ from rclpy.node import Node
 from sensor_msgs.msg import Joy, TimeReference
 
 from x4_common.ros_params import declare, on_set_checker, Spec
-from x4_common.ros_qos import GRAPH_QOS as QOS
 from x4_common.ros_run import run
 from x4_common.ros_spool import create_publisher, create_subscription
 from x4_common.ros_time import ns_from_stamp, stamp
@@ -86,10 +85,10 @@ class ControllerNode(Node):
         self.record_delay_ns = 0          # delivery - sampling of the last record
         self.last_fault = False
         self.last_diag_ns = None
-        self.pub = create_publisher(self, Joy, 'x4/pc/channels', QOS)
-        self.pub_diag = create_publisher(self, DiagnosticArray, 'x4/pc/diagnostics', QOS)
-        create_subscription(self, PoseStamped, 'x4/polhemus/pose', self.on_pose, QOS)
-        create_subscription(self, TimeReference, 'x4/polhemus/rx', self.on_rx, QOS)
+        self.pub = create_publisher(self, Joy, 'x4/pc/channels')
+        self.pub_diag = create_publisher(self, DiagnosticArray, 'x4/pc/diagnostics')
+        create_subscription(self, PoseStamped, 'x4/polhemus/pose', self.on_pose)
+        create_subscription(self, TimeReference, 'x4/polhemus/rx', self.on_rx)
         self.add_on_set_parameters_callback(on_set_checker(SPECS, self._check_set))
         self.add_post_set_parameters_callback(self._apply_set)
         if not self.p['lockstep']:

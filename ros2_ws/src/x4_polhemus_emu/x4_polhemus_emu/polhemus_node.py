@@ -35,7 +35,7 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import TimeReference
 
 from x4_common.ros_params import declare, Spec
-from x4_common.ros_qos import GRAPH_QOS as QOS
+from x4_common.ros_qos import subscription_qos
 from x4_common.ros_run import run
 from x4_common.ros_spool import create_publisher, create_subscription, spool_of
 from x4_common.ros_time import ns_from_s, ns_from_stamp, stamp
@@ -106,10 +106,10 @@ class PolhemusNode(Node):
         self.counts = {'samples': 0, 'no_record': 0, 'outside': 0, 'flips': 0}
         self.last_status = None
         self.last_diag_ns = None
-        self.pub_pose = create_publisher(self, PoseStamped, 'x4/polhemus/pose', QOS)
-        self.pub_rx = create_publisher(self, TimeReference, 'x4/polhemus/rx', QOS)
-        self.pub_diag = create_publisher(self, DiagnosticArray, 'x4/polhemus/diagnostics', QOS)
-        create_subscription(self, Odometry, 'x4/truth/odom', self.on_truth, QOS)
+        self.pub_pose = create_publisher(self, PoseStamped, 'x4/polhemus/pose')
+        self.pub_rx = create_publisher(self, TimeReference, 'x4/polhemus/rx')
+        self.pub_diag = create_publisher(self, DiagnosticArray, 'x4/polhemus/diagnostics')
+        create_subscription(self, Odometry, 'x4/truth/odom', self.on_truth)
         if not p['lockstep']:
             self.sim_to_wall = SimToWall()
             self.delivery = Lateness(1_000_000)       # late by more than 1 ms: counted
@@ -117,7 +117,8 @@ class PolhemusNode(Node):
             self.timer = None
             self.before_clock = 0                     # records sampled before any /clock
             self.clock_since = None
-            self.create_subscription(ClockMsg, '/clock', self._on_clock, QOS)
+            self.create_subscription(ClockMsg, '/clock', self._on_clock,
+                                     subscription_qos('/clock'))
         self.get_logger().info(f"tracker ready: '{p['model']}', period {p['sample_period_s']} s, "
                                f'latency {self.model.latency_s * 1e3:.2f} ms')
 

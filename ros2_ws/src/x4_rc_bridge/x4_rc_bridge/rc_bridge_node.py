@@ -32,7 +32,6 @@ from rclpy.node import Node
 from sensor_msgs.msg import Imu, JointState, Joy
 
 from x4_common.ros_params import declare, on_set_checker, Spec
-from x4_common.ros_qos import GRAPH_QOS as QOS
 from x4_common.ros_run import run
 from x4_common.ros_spool import create_publisher, create_subscription
 from x4_common.ros_time import ns_from_s, ns_from_stamp, stamp
@@ -82,12 +81,12 @@ class RcBridgeNode(Node):
         self.next_frame = 0                   # index of the next frame to latch
         self.imu_queue = deque()              # lockstep: imu samples awaiting a DAC value
         self.rejected = 0
-        self.pub_motors = create_publisher(self, JointState, 'x4/motors', QOS)
-        self.pub_frame = create_publisher(self, Joy, 'x4/rc/frame', QOS)
-        self.pub_diag = create_publisher(self, DiagnosticArray, 'x4/rc/diagnostics', QOS)
-        create_subscription(self, Joy, 'x4/pc/channels', self.on_pc, QOS)
-        create_subscription(self, Joy, 'x4/pilot/sticks', self.on_pilot, QOS)
-        create_subscription(self, Imu, 'x4/imu', self.on_imu, QOS)
+        self.pub_motors = create_publisher(self, JointState, 'x4/motors')
+        self.pub_frame = create_publisher(self, Joy, 'x4/rc/frame')
+        self.pub_diag = create_publisher(self, DiagnosticArray, 'x4/rc/diagnostics')
+        create_subscription(self, Joy, 'x4/pc/channels', self.on_pc)
+        create_subscription(self, Joy, 'x4/pilot/sticks', self.on_pilot)
+        create_subscription(self, Imu, 'x4/imu', self.on_imu)
         self.add_on_set_parameters_callback(on_set_checker(SPECS, self._check_set))
         self.add_post_set_parameters_callback(self._apply_set)
         self.get_logger().info(f'radio ready: modes {modes}')

@@ -4,7 +4,7 @@
 x4_sim:
   ros__parameters:
     lockstep: false  # advance only when the onboard electronics answered each imu (allowed: any value of its type)
-    lockstep_wait_topics: ['/x4/imu:1']  # lockstep start condition: "topic:count" subscribers needed before t = 0 (allowed: any value of its type)
+    lockstep_wait_topics: ['']  # start condition (both modes): "topic:count" subscribers needed before t = 0; [""]: start at once (allowed: any value of its type)
     dt_s: 0.001  # RK4 integration step [s] (allowed: [1e-05, 0.001])
     imu_period_s: 0.02  # onboard gyro sample period = plant/onboard exchange [s] (allowed: [0.001, 0.1])
     clock_period_s: 0.005  # /clock period [s]; in real time also the wall-timer tick (divides imu_period_s or is a multiple of it) (allowed: [0.001, 1.0])

@@ -15,7 +15,8 @@ Modes (``lockstep`` parameter):
 * lockstep: the command answering imu(t) drives the rotors over [t + T, t + 2T) (the
   onboard loop's one-sample computation delay, T = imu_period_s); the plant integrates
   past t + T only once it has that command, so the result does not depend on timing.
-  It starts when the topics in ``lockstep_wait_topics`` have their subscribers.
+  It starts (in both modes) when the topics in ``lockstep_wait_topics`` have their
+  subscribers; the launcher sets them, ``ros2 run`` starts at once.
 
 Bad input: a motor or wrench message with a NaN/inf entry, the wrong length or (in
 lockstep) the wrong stamp is rejected and logged; the last good command stays applied.
@@ -30,7 +31,6 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 
 from x4_common.ros_params import declare, on_set_checker, Spec
-from x4_common.ros_qos import GRAPH_QOS as QOS
 from x4_common.ros_run import run
 from x4_common.ros_spool import create_publisher, create_subscription, spool_of
 from x4_common.ros_time import ns_from_s, ns_from_stamp, s_from_ns, stamp
@@ -43,8 +43,9 @@ import yaml
 
 SPECS = [
     Spec('lockstep', False, 'advance only when the onboard electronics answered each imu'),
-    Spec('lockstep_wait_topics', ['/x4/imu:1'],
-         'lockstep start condition: "topic:count" subscribers needed before t = 0'),
+    Spec('lockstep_wait_topics', [''],
+         'start condition (both modes): "topic:count" subscribers needed before t = 0; '
+         '[""]: start at once'),
     Spec('dt_s', 0.001, 'RK4 integration step [s]', 1e-5, 0.001),
     Spec('imu_period_s', 0.02, 'onboard gyro sample period = plant/onboard exchange [s]',
          0.001, 0.1),
@@ -112,27 +113,19 @@ class SimNode(Node):
         self.rejected = 0
         self.waiting_for = None          # lockstep: stamp of the motor command needed next
 
-        self.pub_clock = create_publisher(self, Clock, '/clock', QOS)
-        self.pub_imu = create_publisher(self, Imu, 'x4/imu', QOS)
-        self.pub_odom = create_publisher(self, Odometry, 'x4/truth/odom', QOS)
-        self.pub_dist = create_publisher(self, WrenchStamped, 'x4/disturbance', QOS)
-        create_subscription(self, JointState, 'x4/motors', self.on_motors, QOS)
-        create_subscription(self, WrenchStamped, 'x4/external_wrench', self.on_wrench, QOS)
+        self.pub_clock = create_publisher(self, Clock, '/clock')
+        self.pub_imu = create_publisher(self, Imu, 'x4/imu')
+        self.pub_odom = create_publisher(self, Odometry, 'x4/truth/odom')
+        self.pub_dist = create_publisher(self, WrenchStamped, 'x4/disturbance')
+        create_subscription(self, JointState, 'x4/motors', self.on_motors)
+        create_subscription(self, WrenchStamped, 'x4/external_wrench', self.on_wrench)
         self.add_on_set_parameters_callback(on_set_checker(SPECS, self._read_only))
         self.imu_msg = Imu()
         self.imu_msg.header.frame_id = p['child_frame_id']
         self.imu_msg.orientation_covariance[0] = -1.0   # REP 145: no orientation estimate
-        if p['lockstep']:
-            self.wait_specs = self._parse_wait(p['lockstep_wait_topics'])
-            self.wait_since = time.monotonic()
-            self.start_timer = self.create_timer(0.05, self._try_start)
-        else:
-            tick_s = s_from_ns(self.clock_ns) / p['real_time_factor']
-            self.ticks = Lateness(ns_from_s(tick_s))
-            self.wall0_ns = None         # wall time of simulated t = 0 (the first tick)
-            self.end_published = False
-            self.create_timer(tick_s, self._rt_tick)
-            self._publish_frame(clock=False)         # /clock(0): at the first tick
+        self.wait_specs = self._parse_wait(p['lockstep_wait_topics'])
+        self.wait_since = time.monotonic()
+        self.start_timer = self.create_timer(0.05, self._try_start)
         self.get_logger().info(
             f"plant ready: dt {p['dt_s']} s, imu {p['imu_period_s']} s, truth "
             f"{p['truth_period_s']} s, {len(schedule)} hand pushes, "
@@ -147,7 +140,7 @@ class SimNode(Node):
     @staticmethod
     def _parse_wait(items):
         out = []
-        for item in items:
+        for item in (i for i in items if i):
             topic, _, count = item.rpartition(':')
             if not topic or not count.isdigit():
                 raise ValueError(f'parameter lockstep_wait_topics: {item!r} is not "topic:count"')
@@ -165,8 +158,16 @@ class SimNode(Node):
             return
         self.start_timer.cancel()
         self.destroy_timer(self.start_timer)
-        self._publish_frame()            # imu(0); rotors stopped over [0, T)
-        self._step_lockstep()
+        if self.p['lockstep']:
+            self._publish_frame()        # imu(0); rotors stopped over [0, T)
+            self._step_lockstep()
+            return
+        tick_s = s_from_ns(self.clock_ns) / self.p['real_time_factor']
+        self.ticks = Lateness(ns_from_s(tick_s))
+        self.wall0_ns = None             # wall time of simulated t = 0 (the first tick)
+        self.end_published = False
+        self.create_timer(tick_s, self._rt_tick)
+        self._publish_frame(clock=False)             # /clock(0): at the first tick
 
     def on_motors(self, msg):
         """Apply a motor command; in lockstep it releases the next integration interval."""
@@ -241,7 +242,7 @@ class SimNode(Node):
 
     def close(self):
         """Real time: report how late the wall ticks were (log and the run's spool)."""
-        if self.p['lockstep']:
+        if self.p['lockstep'] or not hasattr(self, 'ticks'):
             return
         s = self.ticks.summary()
         spool = spool_of(self)
