@@ -416,6 +416,12 @@ class FastrakModel:
         r = np.asarray(range_m, dtype=float) / p['ref_range_m']
         return p['ang_noise_ref_rad'] * r ** p['ang_noise_exp'] + p['ang_noise_floor_rad']
 
+    def set_interference(self, pos_m: float = 0.0, ang_rad: float = 0.0):
+        """Add pos_m [m] / ang_rad [rad] RMS to the noise floors (interference.py)."""
+        p = self.params
+        self._v[V_POS_FLOOR] = p['pos_noise_floor_m'] + float(pos_m)
+        self._v[V_ANG_FLOOR] = p['ang_noise_floor_rad'] + float(ang_rad)
+
     def stalled(self, t_s: float) -> bool:
         """Return True if t_s [s] falls in a stall window [t0, t1)."""
         w = self.stall_windows

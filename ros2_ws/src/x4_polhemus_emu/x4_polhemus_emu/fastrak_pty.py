@@ -26,8 +26,8 @@ import tty
 GRANULARITY_S = 0.001  # bytes of a record on the line are handed out at least this often
 
 
-class PtyLinkError(RuntimeError):
-    """The link cannot be created (the message says why)."""
+class PtyLinkError(ValueError):
+    """The link cannot be created (a bad serial_link value; the message says why)."""
 
 
 def check_link_path(path) -> Path:

@@ -15,8 +15,13 @@ binary: finite IEEE singles within the physical bounds of the item) and the lite
 space / CR LF items.  Anything else is skipped one byte at a time, so garbage, split
 reads and truncated records (a record cut short, followed by a good one) cost at most
 the broken record.  In ASCII an early CR inside a candidate rejects it at once.  Replies
-are accepted with their fixed length (S 55 bytes, H 26, l 9, O 3 + 2n + 2) or, for
-'E', the ``2 E*ERROR*`` prefix up to CR LF (at most MAX_REPLY bytes), printable ASCII.
+are accepted with their fixed length and format (S 55 bytes with hex flags, H 26, l 9,
+O 3 + 2n + 2) or, for
+'E', the ``2 E*ERROR*`` prefix and ``*ERROR* EC`` up to CR LF (at most MAX_REPLY bytes;
+the echoed command may hold any byte); the others must be printable ASCII.
+An S or E reply that would hold a whole data record is refused (it was garbage
+that looked like a reply header).  So in ASCII a complete record is never lost to
+garbage around it: a false candidate that overlaps it would need its CR LF.
 The buffer never holds more than one candidate's worth of bytes.
 
 Binary without item 1 (CR LF) in the list has no terminator to check; sync then rests
@@ -39,6 +44,7 @@ _BOUND = {'pos': 1e4, 'aer': 180.01, 'xdc': 1.0001, 'ydc': 1.0001, 'zdc': 1.0001
 _HEADER = rb'0[1-4][ A-Za-z]'
 _REPLY_LEN = {ord('S'): 55, ord('H'): 26, ord('l'): 9}
 _PRINTABLE = re.compile(rb'[\x20-\x7e]*')
+_H_RE = re.compile(rb'2[1-4]H(?:[ +-]\d{3}\.\d{2}){3}\r\n')
 
 
 class StreamParser:
@@ -142,8 +148,7 @@ class StreamParser:
             values[kind] = vals
         return Record('data', chr(raw[1]), chr(raw[2]), values, raw)
 
-    @staticmethod
-    def _reply_end(buf, i, n):
+    def _reply_end(self, buf, i, n):
         """End index of a reply at i, 0 if more bytes are needed, -1 if it is not one."""
         if n - i < 3:
             return 0
@@ -176,13 +181,21 @@ class StreamParser:
                 return -1
         else:
             return -1
-        if _PRINTABLE.fullmatch(bytes(buf[i:end - 2])) is None:
+        if sub != ord('E') and _PRINTABLE.fullmatch(bytes(buf[i:end - 2])) is None:
+            return -1
+        if sub in (ord('E'), ord('S')) and self._re.search(bytes(buf[i + 1:end])):
+            return -1  # a whole data record inside: garbage that looked like a reply
+        if sub == ord('H') and not _H_RE.fullmatch(bytes(buf[i:end])):
+            return -1
+        if sub == ord('l') and not re.fullmatch(rb'2[1-4]l[01]{4}\r\n', bytes(buf[i:end])):
+            return -1
+        if sub == ord('S') and not re.fullmatch(rb'[0-9A-F]{3}', bytes(buf[i + 3:i + 6])):
             return -1
         return end
 
 
 def record_to_pose(rec: Record, metres_per_unit: float):
-    """Data record -> (pos_m (3,) source-relative [m], rpy_rad (3,)) or None if absent."""
+    """Convert a data record to (pos_m (3,) from the source [m], rpy_rad (3,)) or None."""
     v = rec.values
     if 'pos' not in v or 'aer' not in v:
         return None

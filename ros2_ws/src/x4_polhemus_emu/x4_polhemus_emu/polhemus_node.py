@@ -37,6 +37,7 @@ from x4_common.ros_time import ns_from_s, ns_from_stamp, stamp
 from x4_polhemus_emu.fastrak_model import (DEFAULT_PARAMS, make_model, MODELS,
                                            STATUS_HEMISPHERE_FLIP, STATUS_NO_RECORD,
                                            STATUS_OUTSIDE_WORKSPACE)
+from x4_polhemus_emu.interference import HOVER_SPEED_RAD_S
 
 P = DEFAULT_PARAMS
 SPECS = [
@@ -67,6 +68,17 @@ SPECS = [
     Spec('quantize_record', P['quantize_record'], 'apply the ASCII record resolution'),
     Spec('stall_windows', [0.0, 0.0], 'fault injection: flat [t0, t1, ...] s, no record '
          'for t0 <= t < t1', 0.0, 1e6),
+    # The Fastrak on a serial line (fastrak_device.py, fastrak_pty.py) and the motors'
+    # interference (interference.py); off by default.
+    Spec('serial_link', '', "symlink to a pty carrying the Fastrak's RS-232 ('' = off)"),
+    Spec('serial_baud', 0, 'baud of the pty line (0 = baud)', 0, 115200),
+    Spec('motor_interference_pos_m', 0.0, 'motor interference: position RMS at hover '
+         'speed, 0.1 m from the motors [m]', 0.0, 0.1),
+    Spec('motor_interference_ang_rad', 0.0, 'motor interference: angle RMS at hover '
+         'speed, 0.1 m from the motors [rad]', 0.0, 0.1),
+    Spec('motor_distance_m', 0.1, 'receiver to motors distance [m]', 0.01, 10.0),
+    Spec('motor_ref_speed_rad_s', HOVER_SPEED_RAD_S, 'rotor speed of the interference RMS '
+         '[rad/s]', 1.0, 1e4),
 ]
 STATUS_TEXT = {0: 'ok', STATUS_OUTSIDE_WORKSPACE: 'outside the 90 cm workspace',
                STATUS_HEMISPHERE_FLIP: 'hemisphere flip (position signs inverted)',
@@ -106,8 +118,20 @@ class PolhemusNode(Node):
         self.create_subscription(Odometry, 'x4/truth/odom', self.on_truth, QOS)
         if not p['lockstep']:
             self.create_timer(0.001, self._flush)    # on the simulated clock
+        self.serial = None
+        if p['serial_link']:
+            from x4_polhemus_emu.polhemus_extras import SerialSide
+            self.serial = SerialSide(self, p, params, QOS)
+        if p['motor_interference_pos_m'] > 0.0 or p['motor_interference_ang_rad'] > 0.0:
+            from x4_polhemus_emu.polhemus_extras import InterferenceSide
+            InterferenceSide(self, p, [self.model] + [self.serial] * bool(self.serial), QOS)
         self.get_logger().info(f"tracker ready: '{p['model']}', period {p['sample_period_s']} s, "
                                f'latency {self.model.latency_s * 1e3:.2f} ms')
+
+    def close(self):
+        """Remove the serial link (pty and symlink), if any."""
+        if self.serial is not None:
+            self.serial.close()
 
     def on_truth(self, msg):
         """Sample the truth at the tracker's sampling instants."""
