@@ -1,0 +1,193 @@
+# Copyright 2026 X4 testbed emulator contributors. Apache-2.0.
+"""The Fastrak on a serial line: the tracker node's pty, driven like the real device."""
+import os
+from pathlib import Path
+import signal
+import subprocess
+import time
+
+from graph_helpers import graph_env, INSTALL, stop_group
+import numpy as np
+import pytest
+
+pytestmark = pytest.mark.graph
+DOMAIN = 100 + (os.getpid() + 37) % 60
+EXE = str(INSTALL / 'x4_polhemus_emu' / 'lib' / 'x4_polhemus_emu' / 'polhemus_node')
+
+
+@pytest.fixture(scope='module')
+def ros():
+    """rclpy on the module's own domain, a truth publisher; stops started processes."""
+    old = {k: os.environ.get(k) for k in ('ROS_DOMAIN_ID', 'ROS_AUTOMATIC_DISCOVERY_RANGE')}
+    os.environ.update(ROS_DOMAIN_ID=str(DOMAIN), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
+    import rclpy
+    from nav_msgs.msg import Odometry
+    from x4_common.ros_qos import GRAPH_QOS
+    rclpy.init()
+    node = rclpy.create_node('x4_serial_probe')
+    node.procs = []
+    node.truth = node.create_publisher(Odometry, '/x4/truth/odom', GRAPH_QOS)
+    yield node
+    for p in node.procs:
+        stop_group(p, timeout=5.0)
+    node.destroy_node()
+    rclpy.shutdown()
+    for k, v in old.items():
+        if v is None:
+            os.environ.pop(k, None)
+        else:
+            os.environ[k] = v
+
+
+def _start(ros, *params):
+    args = [a for kv in params for a in ('-p', kv)]
+    p = subprocess.Popen([EXE, '--ros-args', *args], env=graph_env(DOMAIN),
+                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                         process_group=0)
+    ros.procs.append(p)
+    return p
+
+
+def _publish_truth(ros, z=0.2):
+    from nav_msgs.msg import Odometry
+    from x4_common.ros_time import stamp
+    m = Odometry()
+    m.header.stamp = stamp(ros.get_clock().now().nanoseconds)
+    m.header.frame_id = 'world'
+    m.pose.pose.position.z = z
+    m.pose.pose.orientation.w = 1.0
+    ros.truth.publish(m)
+
+
+def _wait_link(p, path, timeout=40.0):
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < timeout:
+        if os.path.islink(path) and os.path.exists(path):
+            return
+        assert p.poll() is None, p.stdout.read()
+        time.sleep(0.05)
+    pytest.fail(f'no pty at {path}')
+
+
+def _read_exact(port, n, timeout=2.0):
+    got = b''
+    t0 = time.monotonic()
+    while len(got) < n and time.monotonic() - t0 < timeout:
+        got += port.read(n - len(got))
+    return got
+
+
+def _stop(p):
+    os.killpg(p.pid, signal.SIGINT)
+    out, _ = p.communicate(timeout=15)
+    return out
+
+
+@pytest.mark.parametrize('baud', [115200, 38400])
+def test_client_latency_on_the_pty_equals_the_topic_side_latency(ros, tmp_path, baud):
+    import rclpy
+    import serial
+    from sensor_msgs.msg import TimeReference
+    from x4_common.ros_qos import GRAPH_QOS
+    from x4_common.ros_time import ns_from_stamp
+    from x4_polhemus_emu.fastrak_record import decode_ascii
+    link = tmp_path / 'fastrak'
+    rx = []
+    sub = ros.create_subscription(TimeReference, '/x4/polhemus/rx', rx.append, GRAPH_QOS)
+    p = _start(ros, f'serial_link:={link}', f'baud:={baud}')
+    _wait_link(p, link)
+    expected = 0.004 + 47 * 10 / baud             # FastrakModel.latency_s, these settings
+    port = serial.Serial(str(link), baudrate=baud, timeout=0.2)
+    t_end = time.monotonic() + 20.0              # until the node has a truth (discovery)
+    while time.monotonic() < t_end:
+        _publish_truth(ros)
+        rclpy.spin_once(ros, timeout_sec=0.05)
+        port.write(b'P')
+        if len(_read_exact(port, 47, timeout=0.1)) == 47:
+            break
+    lat = []
+    for _ in range(40):
+        _publish_truth(ros)
+        rclpy.spin_once(ros, timeout_sec=0.0)
+        port.reset_input_buffer()
+        t0 = time.monotonic()
+        port.write(b'P')
+        rec = _read_exact(port, 47)
+        lat.append(time.monotonic() - t0)
+        assert len(rec) == 47, rec
+        pos_in, _aer, station, status = decode_ascii(rec)
+        assert station == 1 and status == ' '
+        assert abs(pos_in[2] - 0.3 / 0.0254) < 0.2     # z = 0.2 m, source 0.1 m below
+        time.sleep(0.017)
+    port.close()
+    med = float(np.median(lat))
+    print(f'baud {baud}: expected {expected * 1e3:.3f} ms, pty median {med * 1e3:.3f} ms, '
+          f'max {max(lat) * 1e3:.3f} ms')
+    assert expected - 2e-4 <= med <= expected + 1.5e-3
+    t_end = time.monotonic() + 5
+    while not rx and time.monotonic() < t_end:
+        rclpy.spin_once(ros, timeout_sec=0.05)
+    assert rx, 'the topic side stopped beside the pty'
+    for m in rx:                                  # the topic side models the same latency
+        assert ns_from_stamp(m.header.stamp) - ns_from_stamp(m.time_ref) == \
+            int(round(expected * 1e9))
+    out = _stop(p)
+    assert 'serial line on' in out
+    assert not os.path.lexists(link), 'symlink left behind'
+    ros.destroy_subscription(sub)
+
+
+def test_random_bytes_neither_crash_nor_hang_the_tracker(ros, tmp_path):
+    import rclpy
+    import serial
+    from geometry_msgs.msg import PoseStamped
+    from x4_common.ros_qos import GRAPH_QOS
+    link = tmp_path / 'fastrak'
+    poses = []
+    sub = ros.create_subscription(PoseStamped, '/x4/polhemus/pose', poses.append, GRAPH_QOS)
+    p = _start(ros, f'serial_link:={link}')
+    _wait_link(p, link)
+    port = serial.Serial(str(link), baudrate=115200, timeout=0.05)
+    rng = np.random.default_rng(11)
+    t_end = time.monotonic() + 3.0
+    sent = 0
+    while time.monotonic() < t_end:
+        chunk = rng.integers(0, 256, int(rng.integers(1, 200)), dtype=np.uint8).tobytes()
+        port.write(chunk)
+        sent += len(chunk)
+        port.read(4096)
+        _publish_truth(ros)
+        rclpy.spin_once(ros, timeout_sec=0.0)
+    assert p.poll() is None, p.stdout.read()
+    n_poses = len(poses)
+    # it still answers: after a possible ^Y start-up delay, S gives the status record
+    port.write(b'\r')
+    t_end = time.monotonic() + 10.0
+    buf = b''
+    while b'21S' not in buf and time.monotonic() < t_end:
+        port.reset_input_buffer()
+        port.write(b'cS')
+        buf = _read_exact(port, 200, timeout=0.3)
+        _publish_truth(ros)
+        rclpy.spin_once(ros, timeout_sec=0.0)
+    assert b'21S' in buf, buf[-200:]
+    t_end = time.monotonic() + 5.0
+    while len(poses) <= n_poses + 5 and time.monotonic() < t_end:
+        _publish_truth(ros)
+        rclpy.spin_once(ros, timeout_sec=0.02)
+    assert len(poses) > n_poses + 5, 'topics stopped after the random bytes'
+    port.close()
+    print(f'{sent} random bytes sent')
+    _stop(p)
+    assert p.returncode in (0, -signal.SIGINT)
+    ros.destroy_subscription(sub)
+
+
+def test_an_existing_file_is_never_replaced(ros, tmp_path):
+    path = tmp_path / 'not_a_tty'
+    path.write_text('keep me')
+    p = _start(ros, f'serial_link:={path}')
+    out, _ = p.communicate(timeout=60)
+    assert p.returncode == 2, out
+    assert 'refusing' in out and str(path) in out
+    assert Path(path).read_text() == 'keep me'
