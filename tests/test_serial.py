@@ -191,3 +191,23 @@ def test_an_existing_file_is_never_replaced(ros, tmp_path):
     assert p.returncode == 2, out
     assert 'refusing' in out and str(path) in out
     assert Path(path).read_text() == 'keep me'
+
+
+def test_a_short_hover_flown_through_the_pty(launch):
+    """The PC reads the Fastrak with pyserial on the pty (real time), and it hovers."""
+    from graph_helpers import finish, ROOT
+    from x4_tools.bagdata import load
+    p = launch(ROOT / 'scenarios' / 'hover_serial.yaml', 'hover_serial', '--duration', '8',
+               '--no-plot')
+    rc, out = finish(p)
+    assert rc == 0, out
+    logs = {k: (p.out / 'logs' / f'{k}.log').read_text() for k in ('controller', 'polhemus')}
+    assert 'PC reads the Fastrak on' in logs['controller'], logs['controller'][-2000:]
+    assert 'serial line on' in logs['polhemus']
+    assert not os.path.lexists(p.out / 'fastrak.tty'), 'pty symlink left behind'
+    data = load(p.out / 'bag')
+    ch, truth = data['channels'], data['truth']
+    assert len(ch) > 0.8 * 8.0 / 0.017            # a DAC write per polled record
+    assert np.mean(ch[:, 5] > 0) < 0.3            # mostly records, not the watchdog
+    late = truth[:, 0] > 6.0
+    assert np.all(np.abs(truth[late, 3] - 0.20) < 0.08), 'not hovering near 20 cm'

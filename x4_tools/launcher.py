@@ -86,7 +86,7 @@ class Run:
         self.stop_reason = None
 
     def _write_params(self):
-        params = node_params(self.sc, WAIT_TOPICS)
+        params = node_params(self.sc, WAIT_TOPICS, out_dir=self.out.resolve())
         pdir = self.out / 'params'
         pdir.mkdir(parents=True, exist_ok=True)
         files = {}

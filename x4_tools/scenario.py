@@ -15,6 +15,8 @@ A scenario is a YAML mapping (see scenarios/*.yaml and README):
     tracker: {model: fastrak, ...}              # x4_polhemus_emu parameters
     plant: {...}                                # x4_sim parameters
     radio: {...}                                # x4_rc_bridge parameters
+    serial_link: auto              # '' (default) | auto | a path: the PC reads the
+                                   # Fastrak through a pty (real time only; README)
 
 Every value is checked with the same Spec table the receiving node declares (one
 source of truth for types and ranges) and with the pure models' validators, before any
@@ -33,13 +35,14 @@ from x4_sim.disturbances import parse_schedule
 from x4_sim.sim_node import SPECS as SIM_SPECS
 
 TOP_KEYS = {'name', 'description', 'duration_s', 'seed', 'mode', 'initial', 'channels',
-            'pilot_sticks', 'disturbances', 'controller', 'tracker', 'plant', 'radio'}
+            'pilot_sticks', 'disturbances', 'controller', 'tracker', 'plant', 'radio',
+            'serial_link'}
 MODES = ('lockstep', 'realtime')
 NODES = ('sim', 'polhemus', 'controller', 'rc_bridge')
 # Parameters the launcher owns (set from top-level fields), not settable in sections.
 OWNED = {'lockstep', 'lockstep_wait_topics', 'initial_position_m', 'initial_rpy_rad',
          'disturbances_yaml', 'end_time_s', 'seed', 'pilot_sticks'} | {
-             f'mode_{c}' for c in CHANNELS}
+             f'mode_{c}' for c in CHANNELS} | {'serial_link', 'input', 'serial_port'}
 
 
 class ScenarioError(ValueError):
@@ -152,6 +155,7 @@ def validate(raw, default_name='scenario'):
     except ValueError as e:
         raise ScenarioError(f'scenario field disturbances: {e}') from None
     sc['disturbances'] = dist
+    sc['serial_link'] = _serial_link(raw.get('serial_link', ''), sc['mode'])
     sc['sections'] = {
         'controller': _section('controller', raw.get('controller'), CONTROL_SPECS),
         'tracker': _section('tracker', raw.get('tracker'), TRACKER_SPECS),
@@ -177,7 +181,18 @@ def _check_models(sc):
             raise ScenarioError(f'scenario field {field}: {e}') from None
 
 
-def node_params(sc, lockstep_wait_topics):
+def _serial_link(value, mode):
+    if value in ('', None, False):
+        return ''
+    if not isinstance(value, str):
+        _err('serial_link', value, "'' | auto | a path")
+    if mode != 'realtime':
+        _err('serial_link', value, 'only with mode: realtime (the bytes move on the wall '
+             'clock; lockstep is not kept across the pty)')
+    return value
+
+
+def node_params(sc, lockstep_wait_topics, out_dir=None):
     """Per-node ROS parameter dicts for a validated scenario."""
     lock = sc['mode'] == 'lockstep'
     sim = dict(sc['sections']['plant'], lockstep=lock, end_time_s=sc['duration_s'],
@@ -191,6 +206,21 @@ def node_params(sc, lockstep_wait_topics):
     control = dict(sc['sections']['controller'], lockstep=lock)
     radio = dict(sc['sections']['radio'], lockstep=lock, pilot_sticks=sc['pilot_sticks'],
                  **{f'mode_{c}': m for c, m in sc['modes'].items()})
+    if sc.get('serial_link'):
+        _serial_params(sc['serial_link'], out_dir, tracker, control)
     for d in (tracker, control, radio):
         d['use_sim_time'] = True
     return {'sim': sim, 'polhemus': tracker, 'controller': control, 'rc_bridge': radio}
+
+
+def _serial_params(link, out_dir, tracker, control):
+    """The tracker opens the pty at link ('auto': <out>/fastrak.tty), the PC reads it."""
+    from x4_polhemus_emu.fastrak_model import DEFAULT_PARAMS as FT
+    path = str(Path(out_dir or '.') / 'fastrak.tty') if link == 'auto' else str(link)
+    tracker['serial_link'] = path
+    control.update(input='serial', serial_port=path,
+                   serial_baud=int(tracker.get('serial_baud') or tracker.get('baud', FT['baud'])),
+                   serial_source_position_m=[float(v) for v in tracker.get(
+                       'source_position_m', FT['source_position_m'])],
+                   serial_hemisphere=[float(v) for v in tracker.get('hemisphere',
+                                                                    FT['hemisphere'])])

@@ -33,3 +33,8 @@ x4_controller:
     omega_max: 1000.0  # PC parameter omega_max (x4_control/pc.py gives unit and source) (allowed: [1.0, 100000.0])
     dac_full_scale_volts: 5.0  # PC parameter dac_full_scale_volts (x4_control/pc.py gives unit and source) (allowed: [0.1, 10.0])
     rate_feedforward: 0.0  # PC parameter rate_feedforward (x4_control/pc.py gives unit and source) (allowed: [-1000000.0, 1000000.0])
+    input: topics  # tracker input: pose topics or the serial line (allowed: one of topics, serial)
+    serial_port: ''  # serial device of the tracker (input 'serial') (allowed: any value of its type)
+    serial_baud: 115200  # baud of the serial port (allowed: [2400, 115200])
+    serial_source_position_m: [0.0, 0.0, -0.1]  # Fastrak source position, world [m] (records are relative to it) (allowed: [-10.0, 10.0] 3 values)
+    serial_hemisphere: [0.0, 0.0, 1.0]  # hemisphere the PC selects (H command) (allowed: [-1.0, 1.0] 3 values)

@@ -62,6 +62,17 @@ def _spec(key, default):
 
 SPECS = [Spec('lockstep', False, 'watchdog on transactions instead of the clock')]
 SPECS += [_spec(k, v) for k, v in DEFAULT_PARAMS.items()]
+# Input from the Fastrak's serial line instead of the pose topics (serial_input.py).
+SPECS += [
+    Spec('input', 'topics', 'tracker input: pose topics or the serial line',
+         choices=('topics', 'serial'), read_only=True),
+    Spec('serial_port', '', "serial device of the tracker (input 'serial')", read_only=True),
+    Spec('serial_baud', 115200, 'baud of the serial port', 2400, 115200, read_only=True),
+    Spec('serial_source_position_m', [0.0, 0.0, -0.1], 'Fastrak source position, world '
+         '[m] (records are relative to it)', -10.0, 10.0, length=3, read_only=True),
+    Spec('serial_hemisphere', [0.0, 0.0, 1.0], 'hemisphere the PC selects (H command)',
+         -1.0, 1.0, length=3, read_only=True),
+]
 
 
 def _pc_params(p):
@@ -87,13 +98,46 @@ class ControllerNode(Node):
         self.last_diag_ns = None
         self.pub = self.create_publisher(Joy, 'x4/pc/channels', QOS)
         self.pub_diag = self.create_publisher(DiagnosticArray, 'x4/pc/diagnostics', QOS)
-        self.create_subscription(PoseStamped, 'x4/polhemus/pose', self.on_pose, QOS)
-        self.create_subscription(TimeReference, 'x4/polhemus/rx', self.on_rx, QOS)
+        if self.p['input'] == 'topics':
+            self.create_subscription(PoseStamped, 'x4/polhemus/pose', self.on_pose, QOS)
+            self.create_subscription(TimeReference, 'x4/polhemus/rx', self.on_rx, QOS)
         self.add_on_set_parameters_callback(on_set_checker(SPECS, self._check_set))
         self.add_post_set_parameters_callback(self._apply_set)
-        if not self.p['lockstep']:
+        if not self.p['lockstep'] and self.p['input'] == 'topics':
             self.create_timer(self.p['period_s'], self.on_tick)   # simulated clock
+        self.serial = None
+        if self.p['input'] == 'serial':
+            self.serial = self._serial_input()
         self.get_logger().info(f"PC ready: law {self.p['law']}, period {self.p['period_s']} s")
+
+    # --- serial input (serial_input.py) --------------------------------------------------
+    def _serial_input(self):
+        from x4_control.serial_input import SerialInput
+        p = self.p
+        if p['lockstep'] or not p['serial_port']:
+            raise ValueError("parameter 'input': 'serial' needs serial_port and real time "
+                             '(lockstep false): bytes move on the wall clock')
+        log = {'info': self.get_logger().info, 'warn': self.get_logger().warn,
+               'error': self.get_logger().error}
+        # request to last byte of the 47-byte record (the reader's nominal latency)
+        self.record_delay_ns = int(round((0.004 + 47 * 10 / p['serial_baud']) * 1e9))
+        return SerialInput(p['serial_port'], p['serial_baud'], p['period_s'],
+                           p['serial_source_position_m'], p['serial_hemisphere'],
+                           self._on_serial_record, self.on_tick,
+                           log=lambda level, text: log[level](text))
+
+    def _on_serial_record(self, pose, valid):
+        """One record from the serial line (reader thread): PC program -> DAC."""
+        now = self.get_clock().now().nanoseconds
+        t_s = (now - self.record_delay_ns) * 1e-9       # estimated sampling instant
+        sticks, status = self.pc.on_sample(t_s, pose, np.array([bool(valid)]))
+        self._publish(sticks[0], bool(status['fault'][0]), now)
+        self._diagnostics(now, status)
+
+    def close(self):
+        """Stop the serial reader, if any."""
+        if self.serial is not None:
+            self.serial.close()
 
     # --- parameters ---------------------------------------------------------------------
     def _check_set(self, param):
