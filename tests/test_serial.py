@@ -211,3 +211,42 @@ def test_a_short_hover_flown_through_the_pty(launch):
     assert np.mean(ch[:, 5] > 0) < 0.3            # mostly records, not the watchdog
     late = truth[:, 0] > 6.0
     assert np.all(np.abs(truth[late, 3] - 0.20) < 0.08), 'not hovering near 20 cm'
+
+
+def test_pc_serial_reader_polls_parses_and_survives_a_lost_port(tmp_path):
+    """x4_control.serial_input against the device on a pty, without ROS."""
+    from x4_control.serial_input import SerialInput
+    from x4_polhemus_emu.fastrak_device import FastrakDevice
+    from x4_polhemus_emu.fastrak_pty import PtyLink
+    link = tmp_path / 'fastrak'
+
+    def sampler(t, hemisphere):
+        assert hemisphere == [0.0, 0.0, 1.0]        # the PC selected it with H
+        return {'pos_m': np.array([0.05, -0.02, 0.30]), 'rpy_rad': np.array([0.1, 0, 0]),
+                'status': 0}
+    records, ticks, logs = [], [], []
+    reader = SerialInput(link, 115200, 0.017, [0.0, 0.0, -0.1], [0.0, 0.0, 1.0],
+                         lambda pose, ok: records.append((time.monotonic(), pose, ok)),
+                         lambda: ticks.append(time.monotonic()),
+                         log=lambda level, text: logs.append((level, text)))
+    try:
+        time.sleep(0.3)                              # port missing: watchdog ticks only
+        assert ticks and not records and logs[0][0] == 'warn'
+        pty = PtyLink(link, FastrakDevice(sampler, {'hemisphere': [1.0, 0.0, 0.0]}))
+        time.sleep(1.2)
+        assert len(records) > 30
+        ok = [r for r in records if r[2]]
+        np.testing.assert_allclose(ok[-1][1][0], [0.05, -0.02, 0.20, 0.1, 0.0, 0.0],
+                                   atol=3e-4)
+        gaps = np.diff([r[0] for r in records[5:]])
+        assert 0.012 < np.median(gaps) < 0.022       # one record per 17 ms poll
+        pty.close()                                  # cable pulled
+        time.sleep(0.3)
+        n = len(records)
+        pty = PtyLink(link, FastrakDevice(sampler, {'hemisphere': [0.0, 0.0, 1.0]}))
+        time.sleep(1.0)
+        assert len(records) > n + 20, logs           # reopened and polling again
+        pty.close()
+    finally:
+        reader.close()
+    assert any('lost' in text for _level, text in logs), logs

@@ -19,6 +19,8 @@ lockstep on the transactions themselves (the tracker reports every request, answ
 not), so the outcome does not depend on process scheduling.  ``law`` and the gains can be
 changed at run time with ``ros2 param set``.
 """
+import os
+
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PoseStamped
 import numpy as np
@@ -117,14 +119,21 @@ class ControllerNode(Node):
         if p['lockstep'] or not p['serial_port']:
             raise ValueError("parameter 'input': 'serial' needs serial_port and real time "
                              '(lockstep false): bytes move on the wall clock')
-        log = {'info': self.get_logger().info, 'warn': self.get_logger().warn,
-               'error': self.get_logger().error}
         # request to last byte of the 47-byte record (the reader's nominal latency)
         self.record_delay_ns = int(round((0.004 + 47 * 10 / p['serial_baud']) * 1e9))
         return SerialInput(p['serial_port'], p['serial_baud'], p['period_s'],
                            p['serial_source_position_m'], p['serial_hemisphere'],
-                           self._on_serial_record, self.on_tick,
-                           log=lambda level, text: log[level](text))
+                           self._on_serial_record, self.on_tick, log=self._serial_log)
+
+    def _serial_log(self, level, text):
+        # one call site per severity (rclpy refuses a severity change at one site)
+        if level == 'info':
+            self.get_logger().info(text)
+        elif level == 'warn':
+            self.get_logger().warn(text)
+        else:
+            self.get_logger().fatal(text + ': the PC stops (no tracker input)')
+            os._exit(3)   # a PC without its tracker reader must not keep its DAC
 
     def _on_serial_record(self, pose, valid):
         """One record from the serial line (reader thread): PC program -> DAC."""

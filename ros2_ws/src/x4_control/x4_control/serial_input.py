@@ -7,8 +7,9 @@ T = 17 ms: open the port (8N1, raw; retried until the device exists), stop conti
 output (``c``), select ASCII (``F``), inches (``U``), the default output list
 (``O1,2,4,1``) and the hemisphere (``H1,hx,hy,hz``); then every period send ``P``, read
 the bytes as they come (fastrak_stream.StreamParser resynchronizes on anything odd) and
-hand each data record to ``on_record(t_arrival_s, pose6 (1, 6) world or None, valid)``;
-``on_tick(t_s)`` runs once per period for the watchdog.  Poses are world ENU: the record
+hand each data record to ``on_record(pose6 (1, 6) world or None, valid)``; ``on_tick()``
+runs once per period for the watchdog, also while the port is missing or lost (it is
+reopened: a pulled cable gives the safe action, not a dead PC).  Poses are world ENU: the record
 is relative to the source, whose position the PC is given (``source_position_m``).  A
 record with status byte 'k' (no valid measurement, fastrak_device) counts as invalid;
 'x' (outside the motion box) is used, as the rig's PC had no other data.
@@ -60,9 +61,8 @@ class SerialInput:
         while not self._stop.is_set():
             if os.path.exists(self.port_name):
                 try:
-                    port = serial.Serial(self.port_name, self.baud, bytesize=8, parity='N',
+                    return serial.Serial(self.port_name, self.baud, bytesize=8, parity='N',
                                          stopbits=1, timeout=0.002, write_timeout=0.5)
-                    return port
                 except (OSError, serial.SerialException) as e:
                     err = str(e)
             else:
@@ -70,7 +70,8 @@ class SerialInput:
             if not warned:
                 self.log('warn', f'serial port {self.port_name}: {err}; retrying')
                 warned = True
-            self._stop.wait(0.1)
+            self.on_tick()                # no records: the watchdog still runs
+            self._stop.wait(self.period)
         return None
 
     def _configure(self, port):
@@ -80,30 +81,43 @@ class SerialInput:
         port.reset_input_buffer()
 
     def _run(self):
+        import serial
         try:
-            port = self._open()
-            if port is None:
-                return
-            self.port = port
-            self._configure(port)
-            self.log('info', f'PC reads the Fastrak on {self.port_name} at {self.baud} Bd')
-            parser = StreamParser((2, 4, 1))
-            next_poll = self.clock()
             while not self._stop.is_set():
-                now = self.clock()
-                if now >= next_poll:
-                    port.write(b'P')
-                    self.counts['polls'] += 1
-                    self.on_tick()
-                    next_poll = max(next_poll + self.period, now + 0.5 * self.period)
-                data = port.read(max(1, port.in_waiting))
-                if data:
-                    for rec in parser.feed(data):
-                        if rec.kind == 'data':
-                            self._record(rec, parser.metres_per_unit)
-                    self.counts['skipped_bytes'] = parser.skipped
+                port = self._open()
+                if port is None:
+                    return
+                self.port = port
+                try:
+                    self._configure(port)
+                    self.log('info', f'PC reads the Fastrak on {self.port_name} at '
+                             f'{self.baud} Bd')
+                    self._poll(port)
+                except (OSError, serial.SerialException) as e:
+                    if not self._stop.is_set():
+                        self.log('warn', f'serial port {self.port_name} lost ({e}); '
+                                 'reopening')
+                finally:
+                    port.close()
         except Exception as e:  # a dead reader must be reported, whatever killed it
             self.log('error', f'serial reader stopped: {e!r}')
+
+    def _poll(self, port):
+        parser = StreamParser((2, 4, 1))
+        next_poll = self.clock()
+        while not self._stop.is_set():
+            now = self.clock()
+            if now >= next_poll:
+                port.write(b'P')
+                self.counts['polls'] += 1
+                self.on_tick()
+                next_poll = max(next_poll + self.period, now + 0.5 * self.period)
+            data = port.read(max(1, port.in_waiting))
+            if data:
+                for rec in parser.feed(data):
+                    if rec.kind == 'data':
+                        self._record(rec, parser.metres_per_unit)
+                self.counts['skipped_bytes'] = parser.skipped
 
     def _record(self, rec, unit):
         pose = record_to_pose(rec, unit)
@@ -119,11 +133,6 @@ class SerialInput:
         self.on_record(row if ok else None, ok)
 
     def close(self):
-        """Stop the thread and close the port."""
+        """Stop the thread (it closes the port)."""
         self._stop.set()
         self.thread.join(timeout=2.0)
-        if self.port is not None:
-            try:
-                self.port.close()
-            except OSError:
-                pass
