@@ -203,3 +203,20 @@ def test_no_measurement_means_no_record_and_never_a_crash():
         dev.read(t)
         assert dev.next_event(t) > t
     assert len(dev.line) <= 80 and len(dev.pending) < 10000
+
+
+def test_a_17_ms_poller_at_9600_sees_the_data_age_grow_until_answers_drop():
+    """47 bytes take 49 ms at 9600 Bd: polling every 17 ms outruns the line."""
+    s = Sampler()
+    dev = FastrakDevice(s, {'baud': 9600})
+    parser = StreamParser()
+    ages = []
+    for k in range(120):
+        t = 0.017 * k
+        dev.write(b'P', t)
+        for rec in parser.feed(dev.read(t)):
+            ages.append(t - float(rec.values['pos'][0]) * M_PER_INCH)
+    assert ages[0] < 0.07
+    assert ages[-1] > 0.4                         # the queue of answers shows in the age
+    assert dev.counts['overflow'] > 0
+    assert len(ages) < 0.017 * 120 * 960 / 47 + 1
