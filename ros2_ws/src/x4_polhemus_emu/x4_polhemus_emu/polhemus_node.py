@@ -20,6 +20,10 @@ In lockstep the two messages are published as soon as the sample is taken (their
 stamps already say when the PC gets them); in real time they are held until the
 simulated clock reaches the delivery instant.  A truth message with a NaN/inf entry is
 rejected and logged, and that sample is skipped.
+
+Optional (polhemus_extras.py): ``serial_link`` opens the Fastrak's RS-232 line on a
+pseudo-terminal (fastrak_device.py, fastrak_pty.py) beside the topics;
+``motor_interference_*`` add the motors' magnetic noise (interference.py).
 """
 from collections import deque
 
