@@ -16,9 +16,10 @@ noise; the papers give no figure.  Model (assumption, documented here and in the
 
 ``coefficient`` is the RMS at hover speed (omega_ref) with the receiver REF_DISTANCE_M
 from the motors.  The node takes omega from ``x4/motors`` (the rotor speed commands of
-the onboard electronics; the plant's 50 ms motor lag is neglected here).  Default 0 (off): the reference bags stay byte-identical.  The field
-of the motors' permanent magnets is static (a distortion the Fastrak cannot tell from
-the source's field) and is not modelled.
+the onboard electronics; the plant's 50 ms motor lag is neglected here).  Default 0
+(off): the reference bags stay byte-identical.  The field of the motors' permanent
+magnets is static (a distortion the Fastrak cannot tell from the source's field) and is
+not modelled.
 """
 import math
 
