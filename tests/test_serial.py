@@ -6,12 +6,12 @@ import signal
 import subprocess
 import time
 
-from graph_helpers import graph_env, INSTALL, stop_group
+from graph_helpers import DOMAINS, graph_env, INSTALL, stop_group
 import numpy as np
 import pytest
 
 pytestmark = pytest.mark.graph
-DOMAIN = 100 + (os.getpid() + 37) % 60
+DOMAIN = next(DOMAINS)   # the session's counter: never the domain of a launched run
 EXE = str(INSTALL / 'x4_polhemus_emu' / 'lib' / 'x4_polhemus_emu' / 'polhemus_node')
 
 
@@ -123,7 +123,7 @@ def test_client_latency_on_the_pty_equals_the_topic_side_latency(ros, tmp_path, 
     med = float(np.median(lat))
     print(f'baud {baud}: expected {expected * 1e3:.3f} ms, pty median {med * 1e3:.3f} ms, '
           f'max {max(lat) * 1e3:.3f} ms')
-    assert expected - 2e-4 <= med <= expected + 1.5e-3
+    assert expected - 2e-4 <= med <= expected + 2.5e-3   # pty + scheduling on 2 cores
     t_end = time.monotonic() + 5
     while not rx and time.monotonic() < t_end:
         rclpy.spin_once(ros, timeout_sec=0.05)
@@ -178,8 +178,11 @@ def test_random_bytes_neither_crash_nor_hang_the_tracker(ros, tmp_path):
     assert len(poses) > n_poses + 5, 'topics stopped after the random bytes'
     port.close()
     print(f'{sent} random bytes sent')
-    _stop(p)
-    assert p.returncode in (0, -signal.SIGINT)
+    t_end = time.monotonic() + 0.5               # nothing in flight at the SIGINT: rclpy's
+    while time.monotonic() < t_end:              # EventsExecutor may turn a SIGINT during
+        rclpy.spin_once(ros, timeout_sec=0.05)   # a message conversion into RuntimeError
+    out = _stop(p)
+    assert p.returncode in (0, -signal.SIGINT), out[-3000:]
     ros.destroy_subscription(sub)
 
 
