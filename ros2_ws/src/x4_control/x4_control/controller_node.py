@@ -114,13 +114,12 @@ class ControllerNode(Node):
 
     # --- serial input (serial_input.py) --------------------------------------------------
     def _serial_input(self):
-        from x4_control.serial_input import SerialInput
+        from x4_control.serial_input import nominal_latency_s, SerialInput
         p = self.p
         if p['lockstep'] or not p['serial_port']:
             raise ValueError("parameter 'input': 'serial' needs serial_port and real time "
                              '(lockstep false): bytes move on the wall clock')
-        # request to last byte of the 47-byte record (the reader's nominal latency)
-        self.record_delay_ns = int(round((0.004 + 47 * 10 / p['serial_baud']) * 1e9))
+        self.record_delay_ns = int(round(nominal_latency_s(p['serial_baud']) * 1e9))
         return SerialInput(p['serial_port'], p['serial_baud'], p['period_s'],
                            p['serial_source_position_m'], p['serial_hemisphere'],
                            self._on_serial_record, self.on_tick, log=self._serial_log)

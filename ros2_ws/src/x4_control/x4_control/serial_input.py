@@ -27,11 +27,19 @@ import time
 import numpy as np
 
 try:  # the pure parser of the tracker package (a run-time dependency in serial mode)
+    from x4_polhemus_emu.fastrak_device import DEFAULTS, FACTORY_LIST, record_bytes
     from x4_polhemus_emu.fastrak_stream import record_to_pose, StreamParser
 except ImportError:  # pragma: no cover - package not installed
     StreamParser = None
+    FACTORY_LIST = (2, 4, 1)
 
-INIT_COMMANDS = b'cFUO1,2,4,1\r'
+ITEMS = tuple(FACTORY_LIST)  # x, y, z, az, el, roll, CR LF: the 47-byte record
+INIT_COMMANDS = b'cFUO1,' + ','.join(map(str, ITEMS)).encode() + b'\r'
+
+
+def nominal_latency_s(baud) -> float:
+    """Request to last byte of one record at baud: processing + serial time [s]."""
+    return DEFAULTS['processing_latency_s'] + record_bytes(ITEMS, False) * 10 / float(baud)
 
 
 class SerialInput:
@@ -47,8 +55,7 @@ class SerialInput:
         self.on_record, self.on_tick = on_record, on_tick
         self.log = log or (lambda level, text: None)
         self.clock = clock
-        # request to last byte of the default 47-byte record: processing + serial time
-        self.nominal_latency_s = 0.004 + 47 * 10 / self.baud
+        self.nominal_latency_s = nominal_latency_s(self.baud)
         self.counts = {'polls': 0, 'records': 0, 'invalid': 0, 'skipped_bytes': 0}
         self._stop = threading.Event()
         self.port = None
@@ -103,7 +110,7 @@ class SerialInput:
             self.log('error', f'serial reader stopped: {e!r}')
 
     def _poll(self, port):
-        parser = StreamParser((2, 4, 1))
+        parser = StreamParser(ITEMS)
         next_poll = self.clock()
         while not self._stop.is_set():
             now = self.clock()
