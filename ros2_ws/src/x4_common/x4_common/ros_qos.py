@@ -26,12 +26,12 @@ GRAPH_QOS = EXCHANGE_PUB
 
 
 def publisher_qos(topic) -> QoSProfile:
-    """QoS of a publisher on a graph topic."""
+    """Return the QoS of a publisher on a graph topic."""
     return _profile(**PROFILES[qos_class(topic)])
 
 
 def subscription_qos(topic, lockstep=False) -> QoSProfile:
-    """QoS of a subscription: transient-local exchanges in lockstep, else volatile."""
+    """Return a subscription QoS: transient-local exchanges in lockstep, else volatile."""
     c = qos_class(topic)
     if c == 'exchange' and not lockstep:
         return _profile(PROFILES[c]['depth'], 'volatile')

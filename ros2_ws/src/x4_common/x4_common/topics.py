@@ -50,5 +50,5 @@ def type_of(topic):
 
 
 def qos_class(topic):
-    """QoS class of a topic; topics outside the table are treated as 'input'."""
+    """Return the QoS class of a topic; topics outside the table are 'input'."""
     return TOPICS[topic][1] if topic in TOPICS else 'input'
