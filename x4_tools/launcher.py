@@ -28,23 +28,26 @@ import time
 
 import yaml
 
+from x4_common.spool import SpoolTail, SUFFIX
+from x4_common.topics import NODES
 from x4_tools import bagmerge
-from x4_tools.recorder import Recorder
 from x4_tools.rundir import prepare
 from x4_tools.scenario import node_params
 
 REPO = Path(__file__).resolve().parents[1]
 EXECUTABLES = {   # node key -> (package, executable, ROS node name)
-    'polhemus': ('x4_polhemus_emu', 'polhemus_node', 'x4_polhemus'),
-    'controller': ('x4_control', 'controller_node', 'x4_controller'),
-    'rc_bridge': ('x4_rc_bridge', 'rc_bridge_node', 'x4_rc_bridge'),
-    'sim': ('x4_sim', 'sim_node', 'x4_sim'),
+    'polhemus': ('x4_polhemus_emu', 'polhemus_node', NODES['polhemus']),
+    'controller': ('x4_control', 'controller_node', NODES['controller']),
+    'rc_bridge': ('x4_rc_bridge', 'rc_bridge_node', NODES['rc_bridge']),
+    'sim': ('x4_sim', 'sim_node', NODES['sim']),
 }
-# Scheduling: the recorder has slack (it only writes to disk), so in lockstep it runs
-# under SCHED_IDLE and never delays the graph's exchanges.  The tracker and the PC do
-# not get this: the radio may need a PC command 13 ms of simulated time after the truth
-# sample it comes from, i.e. within about one onboard period, so they are on the
-# critical path once per sample (measured: SCHED_IDLE for them halved the speed).
+# This process does not join the DDS graph: it follows the run through the spools (the
+# plant's /clock records for progress and the end, their sizes for quiescence), so it
+# adds no participant and no subscriber.  In lockstep it runs under SCHED_IDLE and never
+# delays the graph.  The tracker and the PC do not get this: the radio may need a PC
+# command 13 ms of simulated time after the truth sample it comes from, i.e. within
+# about one onboard period, so they are on the critical path once per sample
+# (measured: SCHED_IDLE for them halved the speed).
 
 
 def _background():
@@ -57,9 +60,7 @@ def _background():
 
 # Start (both modes): the plant waits for these subscriber counts (its peers; in real time
 # nothing would replay what was published before they matched).
-WAIT_TOPICS = ['/x4/imu:1', '/x4/truth/odom:1', '/clock:1']   # /clock: this process
-# Topics no node of the run publishes: recorded over DDS by this process (best effort).
-DDS_TOPICS = ['/x4/pilot/sticks']
+WAIT_TOPICS = ['/x4/imu:1', '/x4/truth/odom:1']
 # Domain ids the launcher hands out, one per concurrent run (locks in DOMAIN_LOCKS).
 DOMAIN_RANGE = range(1, 96)
 DOMAIN_LOCKS = Path(os.environ.get('TMPDIR', '/tmp'))
@@ -188,9 +189,6 @@ class Run:
 
     def execute(self):
         """Run to the end; return a summary dict. Raises RunError if it cannot start."""
-        import rclpy
-        from rclpy.signals import SignalHandlerOptions
-        from x4_common.ros_run import make_executor
         prepare(self.out, force=self.force, scenario=self.sc['name'])
         (self.out / 'logs').mkdir()
         (self.out / 'spool').mkdir()
@@ -198,42 +196,35 @@ class Run:
         lock = None
         if self.domain_id is None:
             self.domain_id, lock = claim_domain()
-        os.environ['ROS_DOMAIN_ID'] = str(self.domain_id)
-        # This process handles Ctrl-C and SIGTERM itself (stop the nodes, write the bag).
+        # Ctrl-C and SIGTERM: stop the nodes, write the bag.
         old = {sig: signal.signal(sig, self._on_signal)
                for sig in (signal.SIGINT, signal.SIGTERM)}
-        rclpy.init(args=['--ros-args', '-p', 'use_sim_time:=true'],
-                   signal_handler_options=SignalHandlerOptions.NO)
-        node = rclpy.create_node('x4_launcher')
-        recorder = Recorder(node, DDS_TOPICS)
-        executor = make_executor()
-        executor.add_node(node)
         t_wall0 = time.monotonic()
         summary = {}
         try:
             for key in ('polhemus', 'controller', 'rc_bridge'):
                 self._start(key, files[key])
-            self._wait_nodes(node, executor, ['x4_polhemus', 'x4_controller', 'x4_rc_bridge'])
+            self._wait_nodes(['polhemus', 'controller', 'rc_bridge'])
             self._start('sim', files['sim'])
             if self.sc['mode'] == 'lockstep':
                 _background()           # progress only: never delay the graph
-            summary = self._monitor(executor, recorder, t_wall0)
+            summary = self._monitor(t_wall0)
         finally:
             self.stop()
-            node.destroy_node()
-            rclpy.try_shutdown()
             for sig, handler in old.items():
                 signal.signal(sig, handler)
-            summary.update(self._write_bag(recorder.messages))
+            summary.update(self._write_bag())
             if lock is not None:
                 lock.close()
         summary['ros_domain_id'] = self.domain_id
         return summary
 
-    def _write_bag(self, dds_messages):
-        """Merge the spools (+ what came over DDS) into <out>/bag; the counts report."""
-        report = bagmerge.merge(bagmerge.spool_files(self.out / 'spool'), self.out / 'bag',
-                                extra=dds_messages)
+    def _spool(self, key):
+        return self.out / 'spool' / f'{EXECUTABLES[key][2]}{SUFFIX}'
+
+    def _write_bag(self):
+        """Merge the spools into <out>/bag; return the counts report."""
+        report = bagmerge.merge(bagmerge.spool_files(self.out / 'spool'), self.out / 'bag')
         lost = bagmerge.losses(report)
         unprocessed = bagmerge.unprocessed(report)
         return {'bag': 'bag', 'messages': report['messages'], 'topics': report['topics'],
@@ -245,32 +236,34 @@ class Run:
         self.stop_reason = ('interrupted (Ctrl-C)' if signum == signal.SIGINT
                             else 'interrupted (SIGTERM)')
 
-    def _wait_nodes(self, node, executor, names, timeout=30.0):
+    def _wait_nodes(self, keys, timeout=120.0):
+        """Until each node has created its publishers (its spool exists)."""
         t0 = time.monotonic()
         while time.monotonic() - t0 < timeout:
-            executor.spin_once(timeout_sec=0.05)
+            time.sleep(0.05)
             if self.stop_reason:
                 raise Interrupted(self.stop_reason)
             dead = self._dead()
             if dead:
                 raise RunError(f'node {dead[0]} exited with code {dead[1]} at start-up:\n'
                                + self._tail(dead[0]))
-            if set(names) <= set(node.get_node_names()):
+            if all(self._spool(k).exists() for k in keys):
                 return
-        raise RunError(f'nodes {names} did not appear within {timeout} s')
+        raise RunError(f'nodes {keys} were not up within {timeout} s')
 
-    def _monitor(self, executor, recorder, t_wall0):
+    def _monitor(self, t_wall0):
+        """Follow the plant's /clock (from its spool) until the end, a signal or a death."""
         end_ns = int(round(self.sc['duration_s'] * 1e9))
-        t_start, sim0, t_first = None, 0, None
-        # /clock is volatile (no history): measure from its first message.
-        skip = 0.0
+        tail = SpoolTail(self._spool('sim'))
+        t_start, sim0 = None, 0
         last_print = 0.0
         sim_ns = 0
         moved = (0, time.monotonic())            # (clock value, when it last changed)
         while True:
-            executor.spin_once(timeout_sec=0.05)
+            time.sleep(0.05)
+            tail.poll()
             now = time.monotonic()
-            sim_ns = recorder.clock_ns
+            sim_ns = tail.latest.get('/clock', 0)
             if sim_ns != moved[0]:
                 moved = (sim_ns, now)
             elif now - moved[1] > STALL_S:
@@ -278,15 +271,13 @@ class Run:
                                     f's for {STALL_S:.0f} s (see logs/)')
                 print(f'\n{self.stop_reason}', flush=True)
                 break
-            if t_first is None and sim_ns > 0:
-                t_first = now
-            if t_start is None and sim_ns > 0 and now - t_first >= skip:
+            if t_start is None and sim_ns > 0:
                 t_start, sim0 = now, sim_ns
             if now - last_print > 0.5 or sim_ns >= end_ns:
                 last_print = now
                 self._progress(sim_ns, sim_ns - sim0, end_ns, now - (t_start or now))
             if sim_ns >= end_ns:
-                self._quiesce(executor)
+                self._quiesce()
                 break
             if self.stop_reason:
                 print(f'\n{self.stop_reason}: stopping, the bag is kept', flush=True)
@@ -308,12 +299,12 @@ class Run:
     def _spool_bytes(self):
         return tuple(p.stat().st_size for p in bagmerge.spool_files(self.out / 'spool'))
 
-    def _quiesce(self, executor, limit_s=30.0):
+    def _quiesce(self, limit_s=30.0):
         """Let the last answers in flight be published: until the spools stop growing."""
         t0 = last = time.monotonic()
         seen = self._spool_bytes()
         while time.monotonic() - last < QUIET_S and time.monotonic() - t0 < limit_s:
-            executor.spin_once(timeout_sec=0.05)
+            time.sleep(0.05)
             if self.stop_reason or self._dead():
                 return
             now_bytes = self._spool_bytes()

@@ -169,3 +169,47 @@ def read_spool(path):
             break
     return {'topics': topics, 'messages': messages, 'counts': counts,
             'complete': complete, 'bytes_dropped': end - pos, 'data': data}
+
+
+class SpoolTail:
+    """
+    Follow a spool that is being written: the latest log time seen per topic.
+
+    ``poll()`` reads whatever complete records were appended since the last call (a
+    record cut by the writer's buffer boundary is read next time).  The launcher follows
+    the plant's /clock this way, without joining the DDS graph.
+    """
+
+    def __init__(self, path):
+        self.path = str(path)
+        self.offset = len(MAGIC)
+        self.topics = {}
+        self.latest = {}
+        self.count = 0
+
+    def poll(self):
+        """Read new complete records; return the number read."""
+        try:
+            with open(self.path, 'rb') as f:
+                f.seek(self.offset)
+                data = f.read()
+        except OSError:
+            return 0
+        pos, n = 0, 0
+        while pos + HEAD.size <= len(data):
+            length, crc, kind, t_ns = HEAD.unpack_from(data, pos)
+            end = pos + HEAD.size + length
+            if length > MAX_PAYLOAD or end > len(data) or \
+                    zlib.crc32(data[pos + 8:end]) != crc:
+                break
+            if kind == TOPIC:
+                meta = json.loads(data[pos + HEAD.size:end])
+                self.topics[meta['id']] = meta['topic']
+            elif kind in self.topics:
+                topic = self.topics[kind]
+                self.latest[topic] = max(self.latest.get(topic, t_ns), t_ns)
+                n += 1
+            pos = end
+        self.offset += pos
+        self.count += n
+        return n
