@@ -103,7 +103,10 @@ def _wait_for(path, text, timeout=120):
 def test_signal_during_the_run_exits_130_with_a_bag(launch, sig):
     p = launch(SMOKE, f'sig{int(sig)}', '--no-plot', '--duration', '600')
     _wait_for(p.out / 'logs' / 'sim.log', 'plant ready')
-    time.sleep(1.0)
+    spool = p.out / 'spool' / 'x4_sim.x4spool'
+    t0 = time.monotonic()
+    while spool.stat().st_size < 50_000 and time.monotonic() - t0 < 60:   # flying
+        time.sleep(0.05)
     os.kill(p.pid, sig)
     rc, out = finish(p, timeout=60)
     assert rc == 130, out
