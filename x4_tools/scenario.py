@@ -22,6 +22,7 @@ process starts; an error names the field, the value and what is allowed.
 """
 import math
 from pathlib import Path
+import sys
 
 import yaml
 
@@ -46,16 +47,39 @@ class ScenarioError(ValueError):
     """A malformed scenario: the message names the field, the value and the rule."""
 
 
+def _show(value, limit=200):
+    """repr(value) for a message, cut to limit characters; never raises."""
+    try:
+        text = repr(value)
+    except (ValueError, RecursionError):   # an integer of > 4300 digits, deep nesting
+        text = (f'<integer of {value.bit_length()} bits>' if isinstance(value, int)
+                else f'<{type(value).__name__}>')
+    return text if len(text) <= limit else text[:limit] + '...'
+
+
+def _name(key):
+    """A mapping key as text for a message (keys need not be strings in YAML)."""
+    return key if isinstance(key, str) else _show(key)
+
+
 def _err(field, value, allowed):
-    raise ScenarioError(f'scenario field {field!r}: value {value!r} not allowed '
+    raise ScenarioError(f'scenario field {field!r}: value {_show(value)} not allowed '
                         f'(allowed: {allowed})')
 
 
 def _number(field, value, lo, hi):
+    # lo <= value <= hi first: exact for any int (math.isfinite overflows on huge ones)
     if isinstance(value, bool) or not isinstance(value, (int, float)) \
-            or not math.isfinite(value) or not lo <= value <= hi:
+            or not lo <= value <= hi:
         _err(field, value, f'a number in [{lo}, {hi}]')
     return float(value)
+
+
+def _float_of_int(v):
+    """An int (not a bool) that fits in a float as a float; anything else unchanged."""
+    if isinstance(v, int) and not isinstance(v, bool) and abs(v) <= sys.float_info.max:
+        return float(v)
+    return v
 
 
 def _vector(field, value, n, lo, hi):
@@ -75,15 +99,14 @@ def _section(field, given, specs):
     for key, value in given.items():
         if key not in table or key in OWNED:
             valid = ', '.join(sorted(k for k in table if k not in OWNED))
-            raise ScenarioError(f'scenario field {field}.{key}: unknown parameter '
+            raise ScenarioError(f'scenario field {field}.{_name(key)}: unknown parameter '
                                 f'(valid: {valid})')
         spec = table[key]
-        if isinstance(spec.default, float) and isinstance(value, int) \
-                and not isinstance(value, bool):
-            value = float(value)
+        if isinstance(spec.default, float):
+            value = _float_of_int(value)
         if isinstance(spec.default, list) and isinstance(value, list):
-            value = [float(v) if isinstance(v, int) and isinstance(spec.default[0], float)
-                     else v for v in value]
+            value = [_float_of_int(v) if isinstance(spec.default[0], float) else v
+                     for v in value]
         if type(value) is not type(spec.default) and not (
                 isinstance(spec.default, list) and isinstance(value, list)):
             _err(f'{field}.{key}', value, f'a {type(spec.default).__name__}; '
@@ -99,11 +122,15 @@ def load(path):
     """Read and validate a scenario file; return the validated scenario dict."""
     path = Path(path)
     try:
-        raw = yaml.safe_load(path.read_text())
+        raw = yaml.safe_load(path.read_text(encoding='utf-8'))
     except OSError as e:
         raise ScenarioError(f'cannot read scenario {path}: {e.strerror}') from None
-    except yaml.YAMLError as e:
+    except UnicodeDecodeError as e:
+        raise ScenarioError(f'scenario {path} is not UTF-8 text: {e}') from None
+    except (yaml.YAMLError, ValueError) as e:   # ValueError: an integer of > 4300 digits
         raise ScenarioError(f'scenario {path} is not valid YAML: {e}') from None
+    except RecursionError:
+        raise ScenarioError(f'scenario {path} is not valid YAML: nested too deeply') from None
     return validate(raw, default_name=path.stem)
 
 
@@ -111,12 +138,12 @@ def validate(raw, default_name='scenario'):
     """Validate a scenario mapping (see the module docstring)."""
     if not isinstance(raw, dict):
         _err('<top>', raw, 'a YAML mapping')
-    unknown = sorted(set(raw) - TOP_KEYS)
+    unknown = sorted(set(raw) - TOP_KEYS, key=lambda k: (not isinstance(k, str), _show(k)))
     if unknown:
-        raise ScenarioError(f'scenario field {unknown[0]!r}: unknown (valid: '
+        raise ScenarioError(f'scenario field {_show(unknown[0])}: unknown (valid: '
                             f"{', '.join(sorted(TOP_KEYS))})")
-    sc = {'name': str(raw.get('name', default_name)),
-          'description': str(raw.get('description', ''))}
+    sc = {'name': _name(raw.get('name', default_name)),
+          'description': _name(raw.get('description', ''))}
     if not sc['name'].replace('_', '').replace('-', '').isalnum():
         _err('name', sc['name'], 'letters, digits, _ and -')
     sc['duration_s'] = _number('duration_s', raw.get('duration_s', 10.0), 0.01, 1e5)
@@ -140,10 +167,10 @@ def validate(raw, default_name='scenario'):
     sc['modes'] = {c: 'manual' for c in CHANNELS}
     for name, mode in channels.items():
         try:
-            ch = CHANNELS[channel_index(str(name))]
-            sc['modes'][ch] = 'auto' if parse_mode(str(mode)) else 'manual'
+            ch = CHANNELS[channel_index(_name(name))]
+            sc['modes'][ch] = 'auto' if parse_mode(_name(mode)) else 'manual'
         except ValueError as e:
-            raise ScenarioError(f'scenario field channels.{name}: {e}') from None
+            raise ScenarioError(f'scenario field channels.{_name(name)}: {e}') from None
     sc['pilot_sticks'] = _vector('pilot_sticks', raw.get('pilot_sticks', [0, 0, 0, 0]),
                                  4, -1.0, 1.0)
     dist = raw.get('disturbances') or []

@@ -38,6 +38,7 @@ ANGULAR_AXES = ('roll', 'pitch', 'yaw')
 AXES = LINEAR_AXES + ANGULAR_AXES
 FIELDS = ('t_s', 'axis', 'delta_m', 'delta_deg', 'hold_s')
 DEFAULT_HOLD_S = 1.0
+MAX_TIME_S = 2.0**31  # push times must fit a ROS stamp (int32 seconds)
 # assumption: stiff hand, 1.5 Hz critically damped (the paper gives no hand dynamics)
 PUSH_NATURAL_FREQ = 2.0 * math.pi * 1.5
 PUSH_DAMPING = 1.0
@@ -73,17 +74,23 @@ def _to_ns(t_s):
     return int(round(float(t_s) * 1e9))
 
 
-def _number(i, item, key, low, low_incl, unit):
+def _number(i, item, key, low, low_incl, unit, high=math.inf):
     value = item[key]
     text = '%s%g %s, inf)' % ('[' if low_incl else '(', low, unit)
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer,
                                                          np.floating)):
         raise ValueError('schedule item %d: field %r = %r is not a number (allowed %s)'
                          % (i, key, value, text))
-    value = float(value)
+    try:
+        value = float(value)
+    except OverflowError:       # an int beyond the float range
+        value = math.inf if value > 0 else -math.inf
     if not math.isfinite(value) or value < low or (value == low and not low_incl):
         raise ValueError('schedule item %d: field %r = %r out of range (allowed %s)'
                          % (i, key, value, text))
+    if value >= high:
+        raise ValueError('schedule item %d: field %r = %r out of range (allowed below %g %s, '
+                         'the range of a ROS stamp)' % (i, key, value, high, unit))
     return value
 
 
@@ -102,8 +109,8 @@ def _parse_item(i, item):
     if axis not in AXES:
         raise ValueError("schedule item %d: field 'axis' = %r, allowed values %s"
                          % (i, axis, AXES))
-    t_s = _number(i, item, 't_s', 0.0, True, 's')
-    hold_s = (_number(i, item, 'hold_s', 0.0, False, 's') if 'hold_s' in item
+    t_s = _number(i, item, 't_s', 0.0, True, 's', MAX_TIME_S)
+    hold_s = (_number(i, item, 'hold_s', 0.0, False, 's', MAX_TIME_S) if 'hold_s' in item
               else DEFAULT_HOLD_S)
     good, bad, unit = (('delta_m', 'delta_deg', 'm') if axis in LINEAR_AXES
                        else ('delta_deg', 'delta_m', 'deg'))

@@ -1,0 +1,57 @@
+# Copyright 2026 X4 testbed emulator contributors. Apache-2.0.
+"""Hypothesis settings of the fuzz tests (tests/test_fuzz_*.py): CI size and stress size.
+
+Two profiles, picked by the environment variable X4_FUZZ_PROFILE:
+
+* ``ci`` (default): a few dozen to a few hundred examples per target, derandomized
+  (the seed is derived from the test itself), no example database: every CI run tries
+  the same inputs and the whole set takes seconds.
+* ``stress``: X4_FUZZ_CASES cases in total (default 1e6), shared among the targets by
+  the weights of TARGETS, random seed (pass ``--hypothesis-seed`` to replay one run).
+  ``python scripts/fuzz_stress.py --cases 1000000`` runs it.
+
+Each fuzz test is decorated with ``@fuzz('<target>')``, which sets its max_examples
+from its row of TARGETS and the active profile.
+"""
+import os
+
+from hypothesis import HealthCheck, settings
+
+PROFILE_ENV = 'X4_FUZZ_PROFILE'
+CASES_ENV = 'X4_FUZZ_CASES'
+
+# target: (examples in the ci profile, weight in the stress total).  Reading a bag file
+# costs ~1000 times a YAML tree or a record, so it gets a small share of the stress run.
+TARGETS = {
+    'scenario_validate': (200, 30.0),
+    'scenario_load': (100, 10.0),
+    'record_round_trip': (200, 15.0),
+    'record_decode': (300, 25.0),
+    'bag_corrupt': (24, 0.02),
+    'node_sim': (60, 5.0),
+    'node_polhemus': (60, 5.0),
+    'node_controller': (60, 5.0),
+    'node_rc_bridge': (60, 5.0),
+}
+
+_COMMON = {'deadline': None, 'database': None, 'print_blob': True,
+           'suppress_health_check': [HealthCheck.too_slow, HealthCheck.data_too_large,
+                                     HealthCheck.function_scoped_fixture]}
+settings.register_profile('ci', derandomize=True, **_COMMON)
+settings.register_profile('stress', derandomize=False, **_COMMON)
+PROFILE = os.environ.get(PROFILE_ENV, 'ci')
+settings.load_profile(PROFILE)
+
+
+def stress_examples(target, cases=None):
+    """Return the examples of ``target`` in a stress run of ``cases`` cases in total."""
+    cases = int(float(os.environ.get(CASES_ENV, 1e6))) if cases is None else cases
+    total = sum(w for _, w in TARGETS.values())
+    return max(1, round(cases * TARGETS[target][1] / total))
+
+
+def fuzz(target):
+    """Settings decorator of one fuzz test: its example count in the active profile."""
+    ci, _ = TARGETS[target]
+    n = stress_examples(target) if PROFILE == 'stress' else ci
+    return settings(max_examples=n)
