@@ -11,9 +11,12 @@ Two profiles, picked by the environment variable X4_FUZZ_PROFILE:
   ``python scripts/fuzz_stress.py --cases 1000000`` runs it.
 
 Each fuzz test is decorated with ``@fuzz('<target>')``, which sets its max_examples
-from its row of TARGETS and the active profile.
+from its row of TARGETS and the active profile; ``no_hang`` turns a hang into a
+failure.
 """
+import contextlib
 import os
+import signal
 
 from hypothesis import HealthCheck, settings
 
@@ -27,6 +30,7 @@ TARGETS = {
     'scenario_load': (100, 10.0),
     'record_round_trip': (200, 15.0),
     'record_decode': (300, 25.0),
+    'record_encode': (200, 5.0),
     'bag_corrupt': (24, 0.02),
     'node_sim': (60, 5.0),
     'node_polhemus': (60, 5.0),
@@ -55,3 +59,21 @@ def fuzz(target):
     ci, _ = TARGETS[target]
     n = stress_examples(target) if PROFILE == 'stress' else ci
     return settings(max_examples=n)
+
+
+class Hang(AssertionError):
+    """A fuzz case ran longer than its time limit."""
+
+
+@contextlib.contextmanager
+def no_hang(seconds, what='case'):
+    """Fail with Hang if the block runs longer than ``seconds`` (SIGALRM, main thread)."""
+    def on_alarm(signum, frame):
+        raise Hang(f'{what} still running after {seconds} s')
+    old = signal.signal(signal.SIGALRM, on_alarm)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)

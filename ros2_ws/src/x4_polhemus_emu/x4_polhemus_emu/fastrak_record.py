@@ -149,10 +149,14 @@ def encode_ascii(pos_in, aer_deg, station: int = 1, status: str = ' ') -> bytes:
     station: 1..4 (the Fastrak serves up to four receivers, manual p. 35).
     status: the error-code byte, one printable ASCII character (' ' = no error).
     Values beyond what 7 characters hold are clipped to +-999.99.
-    Raises ValueError on non-finite values, a bad station or a bad status byte.
+    Raises ValueError on non-numbers, non-finite values, a bad station or a bad status
+    byte.
     """
-    pos_in = np.asarray(pos_in, dtype=float).reshape(-1)
-    aer_deg = np.asarray(aer_deg, dtype=float).reshape(-1)
+    try:
+        pos_in = np.asarray(pos_in, dtype=float).reshape(-1)
+        aer_deg = np.asarray(aer_deg, dtype=float).reshape(-1)
+    except (TypeError, OverflowError, ValueError) as exc:   # None, text, huge ints
+        raise ValueError(f'encode_ascii needs numbers: {exc}') from None
     if pos_in.shape != (3,) or aer_deg.shape != (3,):
         raise ValueError(f'encode_ascii needs 3 positions and 3 angles, got '
                          f'{pos_in.shape} and {aer_deg.shape}')
