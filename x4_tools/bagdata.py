@@ -26,6 +26,13 @@ def _t(h):
     return h.stamp.sec + h.stamp.nanosec * 1e-9
 
 
+def _first(values, n, topic):
+    """The first n entries of a message array; ValueError if it has fewer."""
+    if len(values) < n:
+        raise ValueError(f'a {topic} message has {len(values)} values, {n} needed')
+    return values[:n]
+
+
 def raw_messages(bag_dir):
     """[(topic, log_time_ns, raw bytes)] in bag order (for determinism checks)."""
     out = []
@@ -59,10 +66,10 @@ def load(bag_dir):
                     acc['tracker'].append((_t(m.header), p.x, p.y, p.z,
                                            *_rpy(m.pose.orientation)))
                 elif conn.topic == '/x4/pc/channels':
-                    acc['channels'].append((_t(m.header), *m.axes[:4],
+                    acc['channels'].append((_t(m.header), *_first(m.axes, 4, conn.topic),
                                             m.buttons[0] if len(m.buttons) else 0))
                 elif conn.topic == '/x4/motors':
-                    acc['motors'].append((_t(m.header), *m.velocity[:4]))
+                    acc['motors'].append((_t(m.header), *_first(m.velocity, 4, conn.topic)))
                 else:
                     f, tq = m.wrench.force, m.wrench.torque
                     acc['disturbance'].append((_t(m.header), f.x, f.y, f.z,
