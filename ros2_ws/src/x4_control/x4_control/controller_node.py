@@ -11,7 +11,7 @@ law, the rig-scale calibration) and publishes ``x4/pc/channels`` (sensor_msgs/Jo
 buttons[0] = 1 while the tracker watchdog holds the safe action) and
 ``x4/pc/diagnostics`` once per simulated second and when the fault state changes.
 
-Safe behaviour: a pose with NaN/inf entries is rejected and logged and the DAC keeps its
+Safe behaviour: a corrupt pose (NaN/inf, see _pose_ok) is rejected and logged and the DAC keeps its
 last value; if no valid record arrives for ``watchdog_periods`` periods the PC applies
 the safe action of pc.PcProgram (neutral attitude sticks, throttle ramped down) until
 records resume.  In real time the watchdog runs on a timer on the simulated clock; in
@@ -42,6 +42,10 @@ RANGES = {
     'rate_gain_1_s': (0.01, 1000.0), 'omega_max': (1.0, 1e5),
     'dac_full_scale_volts': (0.1, 10.0),
 }
+# The tracker reports positions within max_range_m (<= 10 m) of a source within 10 m of
+# the origin, as unit quaternions; anything far outside is a corrupt pose.
+MAX_POSITION_M = 1e3
+QUAT_NORM_TOL = 1e-3
 LENGTHS = {'setpoint_m': 3, 'ns_bounds_roll': 4, 'ns_bounds_pitch': 4,
            'rate_max_rad_s': 3, 'rate_gain_1_s': 3}
 
@@ -137,11 +141,13 @@ class ControllerNode(Node):
             row = self.poses.pop(t_ns, None)
             pose, valid = None, False
             if row is not None:
-                if np.all(np.isfinite(row)):
+                if _pose_ok(row):
                     pose, valid = _pose6(row), True
                 else:
                     self.rejected += 1
-                    self.get_logger().error(f'rejected non-finite tracker pose at {t_ns} ns; '
+                    self.get_logger().error(f'rejected tracker pose {row.tolist()} at {t_ns} '
+                                            'ns: needs finite entries, |x|, |y|, |z| <= '
+                                            f'{MAX_POSITION_M:g} m and a unit quaternion; '
                                             'DAC holds its last value')
             sticks, status = self.pc.on_sample(t_ns * 1e-9, pose, np.array([valid]))
             self._publish(sticks[0], bool(status['fault'][0]), delivery)
@@ -184,6 +190,16 @@ class ControllerNode(Node):
         arr = DiagnosticArray(status=[d])
         arr.header.stamp = stamp(t_ns)
         self.pub_diag.publish(arr)
+
+
+def _pose_ok(row):
+    """Return True if [x, y, z, qx, qy, qz, qw] is a pose a tracker record can carry."""
+    if not np.all(np.abs(row[:3]) <= MAX_POSITION_M):          # NaN fails too
+        return False
+    q = row[3:7]
+    if not np.all(np.abs(q) <= 2.0):                             # also no overflow below
+        return False
+    return abs(float(np.sqrt(np.dot(q, q))) - 1.0) <= QUAT_NORM_TOL
 
 
 def _pose6(row):

@@ -18,8 +18,9 @@ publishes, at the delivery instant (sampling + processing + serial time):
 
 In lockstep the two messages are published as soon as the sample is taken (their
 stamps already say when the PC gets them); in real time they are held until the
-simulated clock reaches the delivery instant.  A truth message with a NaN/inf entry is
-rejected and logged, and that sample is skipped.
+simulated clock reaches the delivery instant.  A truth message with a NaN/inf entry or a
+quaternion the model cannot normalize (zero) is rejected and logged, and that sample is
+skipped.
 """
 from collections import deque
 
@@ -117,12 +118,20 @@ class PolhemusNode(Node):
         pp, q = msg.pose.pose.position, msg.pose.pose.orientation
         pos = np.array([[pp.x, pp.y, pp.z]])
         quat = np.array([[q.x, q.y, q.z, q.w]])
-        if not (np.all(np.isfinite(pos)) and np.all(np.isfinite(quat))):
+        with np.errstate(over='ignore', invalid='ignore'):
+            norm = np.sqrt(np.sum(quat * quat))      # inf for 1e200 entries: rejected
+        if not (np.all(np.isfinite(pos)) and np.isfinite(norm) and norm > 0.0):
             self.rejected += 1
-            self.get_logger().error(f'rejected non-finite truth at {t_ns} ns; sample skipped')
+            self.get_logger().error(f'rejected truth at {t_ns} ns: needs a finite position and '
+                                    'a finite non-zero quaternion; sample skipped')
+            return
+        try:
+            meas = self.model.measure(t_ns * 1e-9, pos, quat)
+        except ValueError as e:       # the model's own check (e.g. a zero quaternion)
+            self.rejected += 1
+            self.get_logger().error(f'rejected truth at {t_ns} ns: {e}; sample skipped')
             return
         self.next_sample_ns = (t_ns // self.period_ns + 1) * self.period_ns
-        meas = self.model.measure(t_ns * 1e-9, pos, quat)
         status = int(meas['status'][0])
         self._count(status)
         delivery = t_ns + self.latency_ns

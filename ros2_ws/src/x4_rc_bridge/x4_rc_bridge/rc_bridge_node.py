@@ -22,7 +22,10 @@ a PC message stamped after t_j (messages on one topic arrive in order), so it kn
 DAC value at t_j exactly; the PC answers every 17 ms < the 22 ms frame, so one is always
 on its way.  With no channel in AUTO nothing is awaited.  Pilot sticks take effect at the
 next latch after they arrive (a human is not reproducible).  Bad input (NaN/inf sticks
-or gyro rates, wrong lengths) is rejected and logged; the last good values are held.
+or gyro rates, gyro rates beyond GYRO_MAX_RAD_S, wrong lengths) is rejected and logged;
+the last good values are held (finite sticks are clipped to their range by the radio).
+An imu sample more than MAX_CATCH_UP_FRAMES PPM frames after the last latched frame (a
+bogus stamp, or a node started late) latches only the newest frame, with a warning.
 """
 from collections import deque
 
@@ -39,6 +42,10 @@ from x4_rc_bridge.onboard import DEFAULT_PARAMS as ONBOARD, Onboard
 from x4_rc_bridge.radio_model import CHANNELS, NEUTRAL_STICKS, Radio
 
 MODES = ('manual', 'auto')
+# Gyro rates beyond this are a corrupt sample, not a measurement (the onboard loop turned
+# 1e308 into NaN rotor speeds); the onboard loop holds the last good rate instead.
+GYRO_MAX_RAD_S = 1e3
+MAX_CATCH_UP_FRAMES = 1000    # 22 s of PPM frames at the default frame period
 ROTOR_NAMES = ['rotor_1', 'rotor_2', 'rotor_3', 'rotor_4']
 SPECS = [
     Spec('lockstep', False, 'wait for the DAC value of every PPM frame before answering'),
@@ -135,9 +142,12 @@ class RcBridgeNode(Node):
         """One onboard loop period: answer with motor commands."""
         w = msg.angular_velocity
         gyro = np.array([w.x, w.y, w.z])
-        if not np.all(np.isfinite(gyro)):
+        if not np.all(np.abs(gyro) <= GYRO_MAX_RAD_S):              # NaN fails too
             self.rejected += 1
-            self.get_logger().error('rejected non-finite gyro sample; onboard loop holds')
+            self.get_logger().error(f'rejected gyro sample {gyro.tolist()}: needs finite rates '
+                                    f'within +-{GYRO_MAX_RAD_S:g} rad/s; onboard loop holds '
+                                    'the last good ones')
+            gyro = np.where(np.abs(gyro) <= GYRO_MAX_RAD_S, gyro, np.nan)   # held by Onboard
         self.imu_queue.append((ns_from_stamp(msg.header.stamp), gyro))
         self._drain()
 
@@ -157,6 +167,12 @@ class RcBridgeNode(Node):
     def _drain(self):
         while self.imu_queue and self._ready(self.imu_queue[0][0]):
             t_ns, gyro = self.imu_queue.popleft()
+            newest = t_ns // self.frame_ns - 1                       # newest frame received
+            if newest - self.next_frame > MAX_CATCH_UP_FRAMES:
+                self.get_logger().warn(f'imu stamped {t_ns} ns: skipped PPM frames '
+                                       f'{self.next_frame}..{newest - 1}, latching only the '
+                                       'newest')
+                self.next_frame = newest
             while (self.next_frame + 1) * self.frame_ns <= t_ns:     # received by t_ns
                 t_latch = self.next_frame * self.frame_ns
                 pulses = self.radio.latch(self._dac_at(t_latch), self.pilot)

@@ -18,7 +18,9 @@ Modes (``lockstep`` parameter):
   It starts when the topics in ``lockstep_wait_topics`` have their subscribers.
 
 Bad input: a motor or wrench message with a NaN/inf entry, the wrong length or (in
-lockstep) the wrong stamp is rejected and logged; the last good command stays applied.
+lockstep) the wrong stamp, or a wrench entry beyond MAX_EXTERNAL_WRENCH, is rejected and
+logged; the last good command stays applied.  Finite rotor speeds are clipped to
+[0, omega_max] by the plant.
 """
 import time
 
@@ -38,6 +40,9 @@ from x4_sim.dynamics import Plant
 from x4_sim.params import DEFAULT_PARAMS, PARAM_RANGES
 import yaml
 
+# Largest external force [N] / torque [N m] entry accepted (over 200 times the weight of
+# the 0.468 kg vehicle); beyond it the integration overflows to inf/NaN (1e308 does).
+MAX_EXTERNAL_WRENCH = 1e3
 
 SPECS = [
     Spec('lockstep', False, 'advance only when the onboard electronics answered each imu'),
@@ -205,9 +210,11 @@ class SimNode(Node):
         """Hold an external wrench (world force, body torque) until the next message."""
         w = np.array([msg.wrench.force.x, msg.wrench.force.y, msg.wrench.force.z,
                       msg.wrench.torque.x, msg.wrench.torque.y, msg.wrench.torque.z])
-        if not np.all(np.isfinite(w)):
+        if not np.all(np.abs(w) <= MAX_EXTERNAL_WRENCH):     # NaN fails too
             self.rejected += 1
-            self.get_logger().error('rejected non-finite external wrench; keeping the last')
+            self.get_logger().error(f'rejected external wrench {w.tolist()}: needs finite '
+                                    f'entries within +-{MAX_EXTERNAL_WRENCH:g} N, N m; '
+                                    'keeping the last')
             return
         self.ext_wrench[0] = w
 
