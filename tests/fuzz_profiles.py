@@ -26,16 +26,18 @@ CASES_ENV = 'X4_FUZZ_CASES'
 # target: (examples in the ci profile, weight in the stress total).  Reading a bag file
 # costs ~1000 times a YAML tree or a record, so it gets a small share of the stress run.
 TARGETS = {
-    'scenario_validate': (200, 30.0),
+    'scenario_validate': (200, 25.0),
+    'scenario_round_trip': (100, 10.0),
     'scenario_load': (100, 10.0),
-    'record_round_trip': (200, 15.0),
-    'record_decode': (300, 25.0),
+    'record_round_trip': (200, 10.0),
+    'record_si': (100, 5.0),
+    'record_decode': (300, 20.0),
     'record_encode': (200, 5.0),
-    'bag_corrupt': (24, 0.02),
-    'node_sim': (60, 5.0),
-    'node_polhemus': (60, 5.0),
-    'node_controller': (60, 5.0),
-    'node_rc_bridge': (60, 5.0),
+    'bag_corrupt': (24, 0.05),
+    'node_sim': (60, 3.75),
+    'node_polhemus': (60, 3.75),
+    'node_controller': (60, 3.75),
+    'node_rc_bridge': (60, 3.75),
 }
 
 _COMMON = {'deadline': None, 'database': None, 'print_blob': True,
@@ -48,10 +50,17 @@ settings.load_profile(PROFILE)
 
 
 def stress_examples(target, cases=None):
-    """Return the examples of ``target`` in a stress run of ``cases`` cases in total."""
-    cases = int(float(os.environ.get(CASES_ENV, 1e6))) if cases is None else cases
+    """Return the examples of ``target`` in a stress run of ``cases`` cases in total.
+
+    The shares follow the TARGETS weights, rounded so that they add up to ``cases``.
+    """
+    cases = int(float(os.environ.get(CASES_ENV, 1e6))) if cases is None else int(cases)
     total = sum(w for _, w in TARGETS.values())
-    return max(1, round(cases * TARGETS[target][1] / total))
+    exact = {k: cases * w / total for k, (_, w) in TARGETS.items()}
+    share = {k: int(v) for k, v in exact.items()}
+    for k in sorted(exact, key=lambda k: share[k] - exact[k])[:cases - sum(share.values())]:
+        share[k] += 1
+    return max(1, share[target])
 
 
 def fuzz(target):

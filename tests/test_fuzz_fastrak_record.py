@@ -36,7 +36,7 @@ def test_encode_decode_round_trip(values, station, status):
     assert encode_ascii(pos, aer, station, status) == rec      # decode(record) is canonical
 
 
-@fuzz('record_round_trip')
+@fuzz('record_si')
 @given(st.lists(finite, min_size=6, max_size=6))
 def test_si_round_trip_is_the_record_path(values):
     pos, rpy = np.array([values[:3]]), np.array([values[3:]])

@@ -125,6 +125,9 @@ def test_plant_holds_the_last_good_command(sim, events):
     from sensor_msgs.msg import JointState
     from x4_sim.sim_node import MAX_EXTERNAL_WRENCH
     sim.plant.reset(position=[0.0, 0.0, 0.5], rpy=[0.0, 0.0, 0.0])
+    for pub in (sim.pub_clock, sim.pub_imu, sim.pub_odom, sim.pub_dist):
+        pub.msgs.clear()
+    sim.log.lines.clear()
     held_cmd, held_w = sim.omega_cmd[0].copy(), sim.ext_wrench[0].copy()
     for kind, values in events:
         n_err = len(sim.log.errors())
@@ -203,6 +206,11 @@ def test_tracker_skips_bad_truth_and_keeps_its_noise_stream(tracker_pair, sample
     from nav_msgs.msg import Odometry
     node, twin = tracker_pair
     period = node.period_ns
+    for n in tracker_pair:                  # compare this example's messages only
+        n.pub_pose.msgs.clear()
+        n.pub_rx.msgs.clear()
+        n.pub_diag.msgs.clear()
+        n.log.lines.clear()
     for pos, quat in samples:
         t_ns = node.next_sample_ns
         assert twin.next_sample_ns == t_ns
@@ -227,7 +235,7 @@ def test_tracker_skips_bad_truth_and_keeps_its_noise_stream(tracker_pair, sample
         assert [(r.source, r.header.stamp) for r in node.pub_rx.msgs] == \
             [(r.source, r.header.stamp) for r in twin.pub_rx.msgs]
         assert node.pub_pose.msgs == twin.pub_pose.msgs          # same noise draws
-    for msg in node.pub_pose.msgs[-8:]:
+    for msg in node.pub_pose.msgs:
         o, pp = msg.pose.orientation, msg.pose.position
         assert all(map(math.isfinite, (pp.x, pp.y, pp.z, o.x, o.y, o.z, o.w)))
 
@@ -263,6 +271,9 @@ def test_pc_rejects_bad_poses_and_keeps_the_last_good_one(controller, samples):
     from sensor_msgs.msg import TimeReference
     from x4_control.controller_node import _pose6, MAX_POSITION_M, QUAT_NORM_TOL
     node, twin = controller, controller.twin
+    node.pub.msgs.clear()
+    node.pub_diag.msgs.clear()
+    node.log.lines.clear()
     for sample in samples:
         t_ns = node.t_next
         node.t_next += node.pc.period_s and round(node.pc.period_s * 1e9)
@@ -329,6 +340,11 @@ def test_radio_holds_pc_channels_pilot_sticks_and_gyro(radio_pair, events):
     from x4_rc_bridge.rc_bridge_node import GYRO_MAX_RAD_S
     node, twin = radio_pair
     held = node.held
+    for n in radio_pair:                    # compare this example's messages only
+        n.pub_motors.msgs.clear()
+        n.pub_frame.msgs.clear()
+        n.pub_diag.msgs.clear()
+        n.log.lines.clear()
     for kind, values in events:
         n_err = len(node.log.errors())
         if kind == 'imu':

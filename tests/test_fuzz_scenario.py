@@ -106,11 +106,12 @@ def _validate_or_refuse(raw):
 @example({'disturbances': [{'t_s': 1e300, 'axis': 'x', 'delta_m': 0.1}]})  # ns overflow
 @example({'initial': {'position_m': [0, 0, 10**400]}})
 @example({'controller': {'lqr_gain': [10**400, 0, 0, 0]}})
+@example({'controller': {'setpoint_m': [{10**5000: None}]}})   # Spec.check's repr() failed
 def test_validate_only_scenario_error(raw):
     _validate_or_refuse(raw)
 
 
-@fuzz('scenario_validate')
+@fuzz('scenario_round_trip')
 @given(grafted())
 def test_grafted_valid_scenarios_round_trip(raw):
     """A tree that validates validates again after a YAML round trip (dump/load)."""

@@ -111,7 +111,10 @@ def _section(field, given, specs):
                 isinstance(spec.default, list) and isinstance(value, list)):
             _err(f'{field}.{key}', value, f'a {type(spec.default).__name__}; '
                  f'{spec.allowed()}')
-        reason = spec.check(value)
+        try:
+            reason = spec.check(value)
+        except (ValueError, RecursionError):   # its message repr()s a > 4300-digit integer
+            reason = 'not printable'
         if reason:
             _err(f'{field}.{key}', value, spec.allowed())
         out[key] = value
