@@ -18,9 +18,8 @@ publishes, at the delivery instant (sampling + processing + serial time):
 
 In lockstep the two messages are published as soon as the sample is taken (their
 stamps already say when the PC gets them); in real time they are held until the
-simulated clock reaches the delivery instant.  A truth message with a NaN/inf entry or a
-quaternion the model cannot normalize (zero) is rejected and logged, and that sample is
-skipped.
+simulated clock reaches the delivery instant.  A truth message with a NaN/inf entry is
+rejected and logged, and that sample is skipped.
 """
 from collections import deque
 
@@ -111,16 +110,14 @@ class PolhemusNode(Node):
                                f'latency {self.model.latency_s * 1e3:.2f} ms')
 
     def on_truth(self, msg):
-        """Sample the truth at the tracker's sampling instants."""
+        """Sample the truth at the tracker's sampling instants (bad truth: see _truth_ok)."""
         t_ns = ns_from_stamp(msg.header.stamp)
         if t_ns < self.next_sample_ns:
             return
         pp, q = msg.pose.pose.position, msg.pose.pose.orientation
         pos = np.array([[pp.x, pp.y, pp.z]])
         quat = np.array([[q.x, q.y, q.z, q.w]])
-        with np.errstate(over='ignore', invalid='ignore'):
-            norm = np.sqrt(np.sum(quat * quat))      # inf for 1e200 entries: rejected
-        if not (np.all(np.isfinite(pos)) and np.isfinite(norm) and norm > 0.0):
+        if not _truth_ok(pos, quat):
             self.rejected += 1
             self.get_logger().error(f'rejected truth at {t_ns} ns: needs a finite position and '
                                     'a finite non-zero quaternion; sample skipped')
@@ -194,6 +191,13 @@ class PolhemusNode(Node):
         arr = DiagnosticArray(status=[d])
         arr.header.stamp = stamp(t_ns)
         self.pub_diag.publish(arr)
+
+
+def _truth_ok(pos, quat):
+    """Return True for a finite position and a finite, non-zero (normalizable) quaternion."""
+    with np.errstate(over='ignore', invalid='ignore'):
+        norm = np.sqrt(np.sum(quat * quat))          # inf for 1e200 entries: rejected
+    return bool(np.all(np.isfinite(pos)) and np.isfinite(norm) and norm > 0.0)
 
 
 def main(args=None):
