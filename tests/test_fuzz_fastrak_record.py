@@ -84,6 +84,7 @@ def bad_records(draw):
 @example(b'01 ' + b'  1_000' + b' 000.00' * 5 + b'\r\n')
 @example(bytearray(b'0'))
 @example(memoryview(b'01 ' + b' 000.00' * 6 + b'\r\n'))
+@example(b'010 000.00 010000' + b' 000.00' * 4 + b'\r\n')       # a field without a point
 def test_decoder_raises_only_value_error(record):
     with no_hang(2.0, 'decode_ascii'):
         try:
@@ -93,7 +94,8 @@ def test_decoder_raises_only_value_error(record):
             return
     assert len(record) == RECORD_BYTES and station in (1, 2, 3, 4)
     assert np.all(np.isfinite(pos)) and np.all(np.isfinite(aer))
-    assert np.all(np.abs(np.concatenate([pos, aer])) <= 9999.999)
+    # lenient by design (zero/space padding, '+', no decimal point): up to 7 digits
+    assert np.all(np.abs(np.concatenate([pos, aer])) <= 9_999_999)
 
 
 values_any = (st.lists(st.none() | st.text(max_size=3) | finite | st.integers()

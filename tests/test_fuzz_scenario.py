@@ -128,7 +128,7 @@ def test_grafted_valid_scenarios_round_trip(raw):
 def _text_of(tree):
     try:
         return yaml.safe_dump(tree, allow_unicode=True)
-    except (yaml.YAMLError, ValueError):
+    except Exception:      # PyYAML cannot dump every tree (e.g. some keys): any file will do
         return 'x: 1\n'
 
 
