@@ -34,7 +34,9 @@ from sensor_msgs.msg import Imu, JointState
 from x4_common.ros_params import declare, on_set_checker, Spec
 from x4_common.ros_qos import GRAPH_QOS as QOS
 from x4_common.ros_run import run
+from x4_common.ros_spool import create_publisher, create_subscription, spool_of
 from x4_common.ros_time import ns_from_s, ns_from_stamp, s_from_ns, stamp
+from x4_common.timing import Lateness
 from x4_sim.disturbances import HandPushes, parse_schedule
 from x4_sim.dynamics import Plant
 from x4_sim.params import DEFAULT_PARAMS, PARAM_RANGES
@@ -115,12 +117,12 @@ class SimNode(Node):
         self.rejected = 0
         self.waiting_for = None          # lockstep: stamp of the motor command needed next
 
-        self.pub_clock = self.create_publisher(Clock, '/clock', QOS)
-        self.pub_imu = self.create_publisher(Imu, 'x4/imu', QOS)
-        self.pub_odom = self.create_publisher(Odometry, 'x4/truth/odom', QOS)
-        self.pub_dist = self.create_publisher(WrenchStamped, 'x4/disturbance', QOS)
-        self.create_subscription(JointState, 'x4/motors', self.on_motors, QOS)
-        self.create_subscription(WrenchStamped, 'x4/external_wrench', self.on_wrench, QOS)
+        self.pub_clock = create_publisher(self, Clock, '/clock', QOS)
+        self.pub_imu = create_publisher(self, Imu, 'x4/imu', QOS)
+        self.pub_odom = create_publisher(self, Odometry, 'x4/truth/odom', QOS)
+        self.pub_dist = create_publisher(self, WrenchStamped, 'x4/disturbance', QOS)
+        create_subscription(self, JointState, 'x4/motors', self.on_motors, QOS)
+        create_subscription(self, WrenchStamped, 'x4/external_wrench', self.on_wrench, QOS)
         self.add_on_set_parameters_callback(on_set_checker(SPECS, self._read_only))
         self.imu_msg = Imu()
         self.imu_msg.header.frame_id = p['child_frame_id']
@@ -130,8 +132,12 @@ class SimNode(Node):
             self.wait_since = time.monotonic()
             self.start_timer = self.create_timer(0.05, self._try_start)
         else:
-            self.create_timer(s_from_ns(self.clock_ns) / p['real_time_factor'], self._rt_tick)
-            self._publish_frame()
+            tick_s = s_from_ns(self.clock_ns) / p['real_time_factor']
+            self.ticks = Lateness(ns_from_s(tick_s))
+            self.wall0_ns = None         # wall time of simulated t = 0 (the first tick)
+            self.end_published = False
+            self.create_timer(tick_s, self._rt_tick)
+            self._publish_frame(clock=False)         # /clock(0): at the first tick
         self.get_logger().info(
             f"plant ready: dt {p['dt_s']} s, imu {p['imu_period_s']} s, truth "
             f"{p['truth_period_s']} s, {len(schedule)} hand pushes, "
@@ -220,10 +226,39 @@ class SimNode(Node):
 
     # --- real time ----------------------------------------------------------------------
     def _rt_tick(self):
+        """
+        One wall tick: /clock(t) now (t is now by this timer), then integrate one tick.
+
+        So the simulated clock never runs ahead of the wall: a node that waits for the
+        clock to reach t acts at t's wall instant (x4_common/timing.py SimToWall).
+        """
         if self.end_ns and self.t_ns >= self.end_ns:
+            if not self.end_published:
+                self.end_published = True
+                self.pub_clock.publish(Clock(clock=stamp(self.t_ns)))
             return
+        now = time.monotonic_ns()
+        if self.wall0_ns is None:
+            self.wall0_ns = now - int(self.t_ns / self.p['real_time_factor'])
+        self.ticks.record(now - self.wall0_ns - int(self.t_ns / self.p['real_time_factor']))
+        if self.t_ns % self.clock_ns == 0:
+            self.pub_clock.publish(Clock(clock=stamp(self.t_ns)))
         self._advance_to(self.t_ns + min(self.clock_ns, self.imu_ns))
-        self._publish_frame()
+        self._publish_frame(clock=False)
+
+    def close(self):
+        """Real time: report how late the wall ticks were (log and the run's spool)."""
+        if self.p['lockstep']:
+            return
+        s = self.ticks.summary()
+        spool = spool_of(self)
+        if spool is not None:
+            spool.stats['wall_ticks'] = s
+        if s['events'] and not s['real_time_kept']:
+            self.get_logger().warn(
+                f"real time not kept: {s['late_by_more_than_a_period']} of {s['events']} "
+                f"wall ticks late by more than a period (p99 {s['p99_ms']} ms, max "
+                f"{s['max_ms']} ms)")
 
     # --- integration --------------------------------------------------------------------
     def _advance_to(self, t_target):
@@ -248,12 +283,12 @@ class SimNode(Node):
                 self._publish_odom()
                 self._publish_disturbance()
 
-    def _publish_frame(self):
+    def _publish_frame(self, clock=True):
         """Publish /clock and, at imu instants, the imu sample (and odom at t = 0)."""
         if self.t_ns == 0:
             self._publish_odom()
         end = self.end_ns and self.t_ns >= self.end_ns
-        if self.t_ns % self.clock_ns == 0 or end:
+        if clock and (self.t_ns % self.clock_ns == 0 or end):
             self.pub_clock.publish(Clock(clock=stamp(self.t_ns)))
         if end:
             self.get_logger().info(f'end time {s_from_ns(self.end_ns)} s reached')
