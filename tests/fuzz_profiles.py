@@ -34,6 +34,7 @@ TARGETS = {
     'record_decode': (300, 20.0),
     'record_encode': (200, 5.0),
     'bag_corrupt': (24, 0.05),
+    'bag_recover': (16, 0.05),
     'node_sim': (60, 3.75),
     'node_polhemus': (60, 3.75),
     'node_controller': (60, 3.75),

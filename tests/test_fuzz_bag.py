@@ -4,7 +4,9 @@
 Cases are copies of a reference bag, truncated, with flipped bits or overwritten bytes
 in the MCAP file (zstd chunks, records, summary) or in metadata.yaml, or with files
 missing.  The reader must return arrays or raise BagError naming the bag directory;
-never another exception, never a hang.  Most cases use a small bag re-written, the way
+never another exception, never a hang.  ``python -m x4_tools.bag recover`` (the reader
+of unfinished MCAP files) gets the same cases without metadata.yaml: exit code 0 or 1
+with a message, never an exception.  Most cases use a small bag re-written, the way
 the recorder writes (MCAP, zstd chunks), from the first seconds of the reference bag
 bags/hover_ns/bag, so that one case reads in milliseconds; ``test_reference_bag_*`` run
 a few cases on a full-size copy of the reference.
@@ -194,3 +196,20 @@ def test_corrupt_copies_raise_only_bag_error(mini_bag, tmp_path_factory, edits):
 ])
 def test_reference_bag_corrupt_copies(tmp_path, edits):
     _check(_corrupt_copy(REFERENCE, tmp_path / 'bag', edits), 60.0)
+
+
+@fuzz('bag_recover')
+@given(edits=corruptions())
+@example(edits=[('truncate', 0.5)])
+@example(edits=[('flip', [(('head', 40), 1)])])
+def test_recover_of_corrupt_copies_exits_cleanly(mini_bag, tmp_path_factory, edits):
+    from x4_tools.bag import main as bag_main
+    base = tmp_path_factory.getbasetemp() / 'fuzz_recover'
+    if base.exists():
+        shutil.rmtree(base)
+    base.mkdir()
+    bag = _corrupt_copy(mini_bag, base / 'bag', [e for e in edits if e[0] != 'remove'])
+    (bag / 'metadata.yaml').unlink(missing_ok=True)     # an unfinished bag
+    with no_hang(30.0, f'recovering {bag}'):
+        rc = bag_main(['recover', str(bag)])
+    assert rc in (0, 1, 2)
