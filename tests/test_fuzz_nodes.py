@@ -202,8 +202,10 @@ truth = (st.tuples(good_pos, good_rpy.map(_quat))
 @example(samples=[([0.0, 0.0, 0.2], [0.0, 0.0, 0.0, 0.0])])        # zero quaternion: raised
 @example(samples=[([0.0, 0.0, 0.2], [1e200, 1e200, 0.0, 1.0])])    # norm overflow: raised
 @example(samples=[([1e308, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0])])
+@example(samples=[([0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 5e-93])])        # below the model's 1e-9
 def test_tracker_skips_bad_truth_and_keeps_its_noise_stream(tracker_pair, samples):
     from nav_msgs.msg import Odometry
+    from x4_polhemus_emu.polhemus_node import QUAT_NORM_MIN
     node, twin = tracker_pair
     period = node.period_ns
     for n in tracker_pair:                  # compare this example's messages only
@@ -223,7 +225,7 @@ def test_tracker_skips_bad_truth_and_keeps_its_noise_stream(tracker_pair, sample
         node.on_truth(m)
         with np.errstate(over='ignore', invalid='ignore'):
             norm = math.sqrt(sum(x * x for x in quat))
-        good = all(map(math.isfinite, pos)) and math.isfinite(norm) and norm > 0.0
+        good = all(map(math.isfinite, pos)) and math.isfinite(norm) and norm > QUAT_NORM_MIN
         if good:
             twin.on_truth(m)
             assert len(node.pub_rx.msgs) == n_rx + 1

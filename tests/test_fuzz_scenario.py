@@ -74,7 +74,8 @@ def grafted(draw):
             item = draw(st.dictionaries(st.sampled_from(
                 ['t_s', 'axis', 'delta_m', 'delta_deg', 'hold_s']) | keys,
                 numbers | st.sampled_from(['x', 'roll', 'w']) | trees, max_size=5))
-            sc['disturbances'] = list(sc.get('disturbances') or []) + [item]
+            prev = sc.get('disturbances')
+            sc['disturbances'] = (prev if isinstance(prev, list) else []) + [item]
         else:
             sc[draw(st.sampled_from(['pilot_sticks', 'duration_s', 'seed']))] = draw(
                 st.lists(numbers, max_size=5) | numbers)
@@ -120,7 +121,7 @@ def test_grafted_valid_scenarios_round_trip(raw):
         return
     try:
         text = yaml.safe_dump(raw)
-    except yaml.YAMLError:
+    except Exception:      # PyYAML cannot dump every tree (e.g. a > 4300-digit integer)
         return
     _validate_or_refuse(yaml.safe_load(text))
 

@@ -241,11 +241,14 @@ class PolhemusNode(Node):
         self.pub_diag.publish(arr)
 
 
+QUAT_NORM_MIN = 1e-9   # fastrak_model refuses (ValueError) quaternions with a smaller norm
+
+
 def _truth_ok(pos, quat):
-    """Return True for a finite position and a finite, non-zero (normalizable) quaternion."""
-    with np.errstate(over='ignore', invalid='ignore'):
+    """Return True for a finite position and a finite quaternion the model can normalize."""
+    with np.errstate(over='ignore', invalid='ignore', under='ignore'):
         norm = np.sqrt(np.sum(quat * quat))          # inf for 1e200 entries: rejected
-    return bool(np.all(np.isfinite(pos)) and np.isfinite(norm) and norm > 0.0)
+    return bool(np.all(np.isfinite(pos)) and np.isfinite(norm) and norm > QUAT_NORM_MIN)
 
 
 def main(args=None):
