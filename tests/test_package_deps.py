@@ -24,6 +24,7 @@ ROSDEP_KEY = {
     'numpy': 'python3-numpy',
     'scipy': 'python3-scipy',
     'yaml': 'python3-yaml',
+    'serial': 'python3-serial',          # pyserial
     # The key python3-numba exists, but resolves only on Debian and Ubuntu bionic/focal,
     # not on noble (Jazzy): there `rosdep install` cannot install it and numba comes from
     # requirements.txt (pip).  Declared anyway: the dependency is real.

@@ -21,6 +21,10 @@ stamps already say when the PC gets them); in real time they are held until the 
 instant of the delivery time (x4_common/timing.py SimToWall, from /clock arrivals) by a
 one-shot steady timer, and their lateness is measured (log and run summary).  A truth
 message with a NaN/inf entry is rejected and logged, and that sample is skipped.
+
+Optional (polhemus_extras.py): ``serial_link`` opens the Fastrak's RS-232 line on a
+pseudo-terminal (fastrak_device.py, fastrak_pty.py) beside the topics;
+``motor_interference_*`` add the motors' magnetic noise (interference.py).
 """
 from collections import deque
 import time
@@ -35,7 +39,7 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import TimeReference
 
 from x4_common.ros_params import declare, Spec
-from x4_common.ros_qos import GRAPH_QOS as QOS
+from x4_common.ros_qos import subscription_qos
 from x4_common.ros_run import run
 from x4_common.ros_spool import create_publisher, create_subscription, spool_of
 from x4_common.ros_time import ns_from_s, ns_from_stamp, stamp
@@ -43,6 +47,7 @@ from x4_common.timing import Lateness, SimToWall
 from x4_polhemus_emu.fastrak_model import (DEFAULT_PARAMS, make_model, MODELS,
                                            STATUS_HEMISPHERE_FLIP, STATUS_NO_RECORD,
                                            STATUS_OUTSIDE_WORKSPACE)
+from x4_polhemus_emu.interference import HOVER_SPEED_RAD_S
 
 P = DEFAULT_PARAMS
 SPECS = [
@@ -73,6 +78,17 @@ SPECS = [
     Spec('quantize_record', P['quantize_record'], 'apply the ASCII record resolution'),
     Spec('stall_windows', [0.0, 0.0], 'fault injection: flat [t0, t1, ...] s, no record '
          'for t0 <= t < t1', 0.0, 1e6),
+    # The Fastrak on a serial line (fastrak_device.py, fastrak_pty.py) and the motors'
+    # interference (interference.py); off by default.
+    Spec('serial_link', '', "symlink to a pty carrying the Fastrak's RS-232 ('' = off)"),
+    Spec('serial_baud', 0, 'baud of the pty line (0 = baud)', 0, 115200),
+    Spec('motor_interference_pos_m', 0.0, 'motor interference: position RMS at hover '
+         'speed, 0.1 m from the motors [m]', 0.0, 0.1),
+    Spec('motor_interference_ang_rad', 0.0, 'motor interference: angle RMS at hover '
+         'speed, 0.1 m from the motors [rad]', 0.0, 0.1),
+    Spec('motor_distance_m', 0.1, 'receiver to motors distance [m]', 0.01, 10.0),
+    Spec('motor_ref_speed_rad_s', HOVER_SPEED_RAD_S, 'rotor speed of the interference RMS '
+         '[rad/s]', 1.0, 1e4),
 ]
 STATUS_TEXT = {0: 'ok', STATUS_OUTSIDE_WORKSPACE: 'outside the 90 cm workspace',
                STATUS_HEMISPHERE_FLIP: 'hemisphere flip (position signs inverted)',
@@ -106,10 +122,10 @@ class PolhemusNode(Node):
         self.counts = {'samples': 0, 'no_record': 0, 'outside': 0, 'flips': 0}
         self.last_status = None
         self.last_diag_ns = None
-        self.pub_pose = create_publisher(self, PoseStamped, 'x4/polhemus/pose', QOS)
-        self.pub_rx = create_publisher(self, TimeReference, 'x4/polhemus/rx', QOS)
-        self.pub_diag = create_publisher(self, DiagnosticArray, 'x4/polhemus/diagnostics', QOS)
-        create_subscription(self, Odometry, 'x4/truth/odom', self.on_truth, QOS)
+        self.pub_pose = create_publisher(self, PoseStamped, 'x4/polhemus/pose')
+        self.pub_rx = create_publisher(self, TimeReference, 'x4/polhemus/rx')
+        self.pub_diag = create_publisher(self, DiagnosticArray, 'x4/polhemus/diagnostics')
+        create_subscription(self, Odometry, 'x4/truth/odom', self.on_truth)
         if not p['lockstep']:
             self.sim_to_wall = SimToWall()
             self.delivery = Lateness(1_000_000)       # late by more than 1 ms: counted
@@ -117,7 +133,17 @@ class PolhemusNode(Node):
             self.timer = None
             self.before_clock = 0                     # records sampled before any /clock
             self.clock_since = None
-            self.create_subscription(ClockMsg, '/clock', self._on_clock, QOS)
+            self.create_subscription(ClockMsg, '/clock', self._on_clock,
+                                     subscription_qos('/clock'))
+        self.serial = None
+        if p['serial_link']:
+            from x4_polhemus_emu.polhemus_extras import SerialSide
+            truth_qos = subscription_qos('/x4/truth/odom', p['lockstep'])
+            self.serial = SerialSide(self, p, params, truth_qos)
+        if p['motor_interference_pos_m'] > 0.0 or p['motor_interference_ang_rad'] > 0.0:
+            from x4_polhemus_emu.polhemus_extras import InterferenceSide
+            InterferenceSide(self, p, [self.model] + [self.serial] * bool(self.serial),
+                             subscription_qos('/x4/motors', p['lockstep']))
         self.get_logger().info(f"tracker ready: '{p['model']}', period {p['sample_period_s']} s, "
                                f'latency {self.model.latency_s * 1e3:.2f} ms')
 
@@ -175,11 +201,18 @@ class PolhemusNode(Node):
             self.clock_since = self.sim_to_wall.first_sim_ns
         self._arm()
 
+    def _wall_of(self, t_ns):
+        """Steady-clock instant of a stamp: from /clock arrivals, or the node's own clock."""
+        if self.get_parameter('use_sim_time').value:
+            return self.sim_to_wall.wall_of(t_ns)
+        return time.monotonic_ns() + t_ns - self.get_clock().now().nanoseconds
+
     def _arm(self):
         """One steady one-shot timer for the first pending record."""
-        if self.timer is not None or not self.pending or not self.sim_to_wall.ready:
+        if self.timer is not None or not self.pending or not (
+                self.sim_to_wall.ready or not self.get_parameter('use_sim_time').value):
             return
-        due = self.sim_to_wall.wall_of(self.pending[0][0])
+        due = self._wall_of(self.pending[0][0])
         self.timer = self.create_timer(max(0.0, (due - time.monotonic_ns()) * 1e-9),
                                        self._flush, clock=self.steady)
 
@@ -187,17 +220,19 @@ class PolhemusNode(Node):
         self.destroy_timer(self.timer)
         self.timer = None
         now = time.monotonic_ns()
-        while self.pending and self.sim_to_wall.wall_of(self.pending[0][0]) <= now:
+        while self.pending and self._wall_of(self.pending[0][0]) <= now:
             delivery, pose, rx = self.pending.popleft()
             self._send(pose, rx)
-            if ns_from_stamp(rx.time_ref) < self.clock_since:
+            if self.clock_since is not None and ns_from_stamp(rx.time_ref) < self.clock_since:
                 self.before_clock += 1       # start-up: no /clock to time it by yet
             else:
-                self.delivery.record(time.monotonic_ns() - self.sim_to_wall.wall_of(delivery))
+                self.delivery.record(time.monotonic_ns() - self._wall_of(delivery))
         self._arm()
 
     def close(self):
-        """Real time: report the records' delivery lateness (log and the run's spool)."""
+        """Remove the serial link (pty and symlink); report real-time delivery lateness."""
+        if self.serial is not None:
+            self.serial.close()
         if self.p['lockstep']:
             return
         s = dict(self.delivery.summary(), before_first_clock=self.before_clock)
