@@ -80,6 +80,8 @@ def _make(ros, cls, pubs):
     node.get_logger = lambda: node.log
     for name in pubs:
         setattr(node, name, Pub())
+    if hasattr(node, '_try_start'):    # the plant: start real time now (no peers awaited)
+        node._try_start()
     return node
 
 
