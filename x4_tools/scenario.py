@@ -25,21 +25,32 @@ from pathlib import Path
 
 import yaml
 
+from x4_common.spec import defaults
 from x4_control.controller_node import SPECS as CONTROL_SPECS
+from x4_control.pc import check_rules as pc_rules
+from x4_polhemus_emu.fastrak_model import check_rules as tracker_rules
 from x4_polhemus_emu.polhemus_node import SPECS as TRACKER_SPECS
 from x4_rc_bridge.radio_model import channel_index, CHANNELS, parse_mode
 from x4_rc_bridge.rc_bridge_node import SPECS as RADIO_SPECS
 from x4_sim.disturbances import parse_schedule
+from x4_sim.params import check_rules as sim_rules
 from x4_sim.sim_node import SPECS as SIM_SPECS
 
 TOP_KEYS = {'name', 'description', 'duration_s', 'seed', 'mode', 'initial', 'channels',
             'pilot_sticks', 'disturbances', 'controller', 'tracker', 'plant', 'radio'}
 MODES = ('lockstep', 'realtime')
 NODES = ('sim', 'polhemus', 'controller', 'rc_bridge')
-# Parameters the launcher owns (set from top-level fields), not settable in sections.
-OWNED = {'lockstep', 'lockstep_wait_topics', 'initial_position_m', 'initial_rpy_rad',
-         'disturbances_yaml', 'end_time_s', 'seed', 'pilot_sticks'} | {
-             f'mode_{c}' for c in CHANNELS}
+# Parameters the launcher owns (set from top-level fields), not settable in sections:
+# name -> the top-level field that sets it.
+OWNED = {'lockstep': 'mode', 'lockstep_wait_topics': 'the launcher',
+         'initial_position_m': 'initial.position_m', 'initial_rpy_rad': 'initial.rpy_deg',
+         'disturbances_yaml': 'disturbances', 'end_time_s': 'duration_s', 'seed': 'seed',
+         'pilot_sticks': 'pilot_sticks', **{f'mode_{c}': 'channels' for c in CHANNELS}}
+# section -> (node, the node's Spec table, the node's cross-parameter rules or None)
+SECTIONS = {'plant': ('sim', SIM_SPECS, sim_rules),
+            'tracker': ('polhemus', TRACKER_SPECS, tracker_rules),
+            'controller': ('controller', CONTROL_SPECS, pc_rules),
+            'radio': ('rc_bridge', RADIO_SPECS, None)}
 
 
 class ScenarioError(ValueError):
@@ -73,23 +84,16 @@ def _section(field, given, specs):
     table = {s.name: s for s in specs}
     out = {}
     for key, value in given.items():
-        if key not in table or key in OWNED:
+        if key in OWNED and key in table:
+            raise ScenarioError(f'scenario field {field}.{key}: set by the launcher from '
+                                f'{OWNED[key]}, not in the {field} section')
+        if key not in table:
             valid = ', '.join(sorted(k for k in table if k not in OWNED))
             raise ScenarioError(f'scenario field {field}.{key}: unknown parameter '
                                 f'(valid: {valid})')
         spec = table[key]
-        if isinstance(spec.default, float) and isinstance(value, int) \
-                and not isinstance(value, bool):
-            value = float(value)
-        if isinstance(spec.default, list) and isinstance(value, list):
-            value = [float(v) if isinstance(v, int) and isinstance(spec.default[0], float)
-                     else v for v in value]
-        if type(value) is not type(spec.default) and not (
-                isinstance(spec.default, list) and isinstance(value, list)):
-            _err(f'{field}.{key}', value, f'a {type(spec.default).__name__}; '
-                 f'{spec.allowed()}')
-        reason = spec.check(value)
-        if reason:
+        value = spec.normalize(value)      # YAML 1 for a float parameter is 1.0
+        if spec.reason(value):
             _err(f'{field}.{key}', value, spec.allowed())
         out[key] = value
     return out
@@ -152,29 +156,35 @@ def validate(raw, default_name='scenario'):
     except ValueError as e:
         raise ScenarioError(f'scenario field disturbances: {e}') from None
     sc['disturbances'] = dist
-    sc['sections'] = {
-        'controller': _section('controller', raw.get('controller'), CONTROL_SPECS),
-        'tracker': _section('tracker', raw.get('tracker'), TRACKER_SPECS),
-        'plant': _section('plant', raw.get('plant'), SIM_SPECS),
-        'radio': _section('radio', raw.get('radio'), RADIO_SPECS),
-    }
-    _check_models(sc)
+    sc['sections'] = {section: _section(section, raw.get(section), specs)
+                      for section, (_, specs, _) in SECTIONS.items()}
+    _check_nodes(sc)
     return sc
 
 
-def _check_models(sc):
-    """Run the pure models' own validators on the merged parameters."""
-    from x4_control.controller_node import _pc_params
-    from x4_control.pc import DEFAULT_PARAMS as PC_DEFAULTS, PcProgram
-    from x4_polhemus_emu.fastrak_model import DEFAULT_PARAMS as FT_DEFAULTS, validate_params
-    pc = dict(PC_DEFAULTS, **sc['sections']['controller'])
-    ft = {k: v for k, v in sc['sections']['tracker'].items() if k in FT_DEFAULTS}
-    for field, check in (('controller', lambda: PcProgram(_pc_params(pc))),
-                         ('tracker', lambda: validate_params(ft))):
-        try:
-            check()
-        except ValueError as e:
-            raise ScenarioError(f'scenario field {field}: {e}') from None
+def _check_nodes(sc):
+    """
+    Check what every node would be started with, as the node itself checks it.
+
+    Each value (launcher-set ones included) against the node's Spec table, then the
+    node's cross-parameter rules (the function the node calls at start-up) on its
+    complete parameter set: defaults, the section, what the launcher sets.
+    """
+    params = node_params(sc, ['/x4/imu:1'])
+    for section, (node, specs, rules) in SECTIONS.items():
+        table = {s.name: s for s in specs}
+        given = {k: v for k, v in params[node].items() if k in table}
+        for key, value in given.items():
+            reason = table[key].check(table[key].normalize(value))
+            if reason:
+                raise ScenarioError(f'scenario field {section}: {reason} (set by the '
+                                    f'launcher from {OWNED.get(key, section)})')
+        if rules is not None:
+            try:
+                rules(dict(defaults(specs), **{k: table[k].normalize(v)
+                                               for k, v in given.items()}))
+            except ValueError as e:
+                raise ScenarioError(f'scenario field {section}: {e}') from None
 
 
 def node_params(sc, lockstep_wait_topics):

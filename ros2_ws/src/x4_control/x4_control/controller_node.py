@@ -25,43 +25,15 @@ import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import Joy, TimeReference
 
-from x4_common.ros_params import declare, on_set_checker, Spec
+from x4_common.ros_params import declare, Spec
 from x4_common.ros_qos import GRAPH_QOS as QOS
 from x4_common.ros_run import run
 from x4_common.ros_time import ns_from_stamp, stamp
 from x4_common.rotations import rpy_from_quat
-from x4_control.pc import DEFAULT_PARAMS, LAWS, PcProgram
+from x4_control.pc import check_rules, DEFAULT_PARAMS, PcProgram, SPECS as PC_SPECS
 
-# Allowed ranges of the PC parameters (defaults and sources: pc.py, calibration.py).
-RANGES = {
-    'period_s': (0.001, 1.0), 'setpoint_m': (-10.0, 10.0), 'yaw_setpoint_rad': (-3.1416, 3.1416),
-    'ns_bounds_roll': (0.0, 100.0), 'ns_bounds_pitch': (0.0, 100.0), 'lqr_gain': (-1e4, 1e4),
-    'a_z1': (0.0, 10.0), 'a_z2': (0.0, 10.0), 'a_psi1': (0.0, 100.0), 'a_psi2': (0.0, 100.0),
-    'hover_volts': (0.0, 5.0), 'watchdog_periods': (1.0, 100.0),
-    'safe_descent_rate': (0.0, 10.0), 'g': (0.1, 100.0), 'rate_max_rad_s': (0.01, 100.0),
-    'rate_gain_1_s': (0.01, 1000.0), 'omega_max': (1.0, 1e5),
-    'dac_full_scale_volts': (0.1, 10.0),
-}
-LENGTHS = {'setpoint_m': 3, 'ns_bounds_roll': 4, 'ns_bounds_pitch': 4,
-           'rate_max_rad_s': 3, 'rate_gain_1_s': 3}
-
-
-def _spec(key, default):
-    doc = f'PC parameter {key} (x4_control/pc.py gives unit and source)'
-    if key == 'law':
-        return Spec(key, default, 'control law', choices=LAWS)
-    if isinstance(default, bool):
-        return Spec(key, default, doc)
-    if isinstance(default, (list, tuple)):
-        lo, hi = RANGES.get(key, (-1e6, 1e6))
-        return Spec(key, [float(v) for v in default] or [0.0], doc, lo, hi,
-                    length=LENGTHS.get(key))
-    lo, hi = RANGES.get(key, (-1e6, 1e6))
-    return Spec(key, float(default), doc, lo, hi)
-
-
-SPECS = [Spec('lockstep', False, 'watchdog on transactions instead of the clock')]
-SPECS += [_spec(k, v) for k, v in DEFAULT_PARAMS.items()]
+SPECS = [Spec('lockstep', False, 'watchdog on transactions instead of the clock', unit='-')]
+SPECS += PC_SPECS   # declared once, in x4_control/pc.py (pure): law and gains run-time
 
 
 def _pc_params(p):
@@ -76,7 +48,7 @@ class ControllerNode(Node):
 
     def __init__(self):
         super().__init__('x4_controller')
-        self.p = declare(self, SPECS)
+        self.p = declare(self, SPECS, check_rules)   # + read-only and run-time checks
         self.pc = PcProgram(_pc_params(self.p), n=1)
         PcProgram(_pc_params(self.p), n=1).on_sample(0.0, np.zeros((1, 6)), [True])  # JIT
         self.poses = {}                   # sampling instant [ns] -> pose row
@@ -89,23 +61,12 @@ class ControllerNode(Node):
         self.pub_diag = self.create_publisher(DiagnosticArray, 'x4/pc/diagnostics', QOS)
         self.create_subscription(PoseStamped, 'x4/polhemus/pose', self.on_pose, QOS)
         self.create_subscription(TimeReference, 'x4/polhemus/rx', self.on_rx, QOS)
-        self.add_on_set_parameters_callback(on_set_checker(SPECS, self._check_set))
         self.add_post_set_parameters_callback(self._apply_set)
         if not self.p['lockstep']:
             self.create_timer(self.p['period_s'], self.on_tick)   # simulated clock
         self.get_logger().info(f"PC ready: law {self.p['law']}, period {self.p['period_s']} s")
 
     # --- parameters ---------------------------------------------------------------------
-    def _check_set(self, param):
-        if param.name in ('lockstep', 'period_s'):
-            return f'parameter {param.name!r} can only be set at start-up'
-        trial = dict(self.p, **{param.name: param.value})
-        try:
-            PcProgram(_pc_params(trial), n=1)
-        except ValueError as e:
-            return str(e)
-        return ''
-
     def _apply_set(self, params):
         for prm in params:
             self.p[prm.name] = list(prm.value) if isinstance(prm.value, (list, tuple)) \

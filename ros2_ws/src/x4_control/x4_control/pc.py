@@ -17,6 +17,7 @@ import math
 
 from numba import njit
 import numpy as np
+from x4_common.spec import Spec, validate
 
 from .calibration import DEFAULT_CALIBRATION, hover_volts_default, PcCalibration
 from .estimator import FiniteDifference, TWO_PI
@@ -63,21 +64,97 @@ DEFAULT_PARAMS = {
 DEFAULT_PARAMS.update({k: (list(v) if isinstance(v, list) else v)
                        for k, v in DEFAULT_CALIBRATION.items()})
 
+# The declaration of every PC parameter (type, range, unit, description, run-time
+# changeability): the controller node declares these rows, make_params and the scenario
+# check use them.  Run time: the law, set-points and gains (the node rebuilds the program
+# with them); read-only: the sample period, g and the PC's model of the onboard
+# electronics and DAC.  The rate_max/rate_gain/omega_max ranges are those of the onboard
+# module they describe (x4_rc_bridge/onboard.py); rate_feedforward is a weight in [0, 1].
+_PID_UNIT = '1/s^2, 1/s^3, 1/s'
+_ROWS = {  # key: (unit, lo, hi, length, runtime, what)
+    'law': ('-', None, None, None, True, 'control law'),
+    'period_s': ('s', 0.001, 1.0, None, False, 'sample period T'),
+    'setpoint_m': ('m', -10.0, 10.0, 3, True, 'hover set-point x, y, z'),
+    'yaw_setpoint_rad': ('rad', -3.1416, 3.1416, None, True, 'yaw set-point psi_d'),
+    'ns_bounds_roll': ('rad/s^2', 0.0, 100.0, 4, True, 'nested saturation bounds b_phi1..4'),
+    'ns_bounds_pitch': ('rad/s^2', 0.0, 100.0, 4, True,
+                        'nested saturation bounds b_theta1..4'),
+    'lqr_gain': ('SI per state', -1e4, 1e4, None, True,
+                 'LQR gain K on [y, dy, phi, dphi], 4 values, or [0]: the default gain'),
+    'lqr_use_paper_gain': ('-', None, None, None, True,
+                           'default LQR gain: the printed K (true) or lqr_design(g)'),
+    'a_z1': ('V/(cm/s)', 0.0, 10.0, None, True, 'altitude damping gain (rig scale)'),
+    'a_z2': ('V/cm', 0.0, 10.0, None, True, 'altitude stiffness gain (rig scale)'),
+    'a_psi1': ('V/(rad/s)', 0.0, 100.0, None, True, 'yaw damping gain'),
+    'a_psi2': ('V/rad', 0.0, 100.0, None, True, 'yaw stiffness gain'),
+    'hover_volts': ('V', 0.0, 5.0, None, True, 'throttle DAC gravity trim'),
+    'watchdog_periods': ('-', 1.0, 100.0, None, True,
+                         'fault after this many periods without a valid record'),
+    'safe_descent_rate': ('1/s', 0.0, 10.0, None, True,
+                          'throttle stick ramp-down rate in fault'),
+    'g': ('m/s^2', 0.1, 100.0, None, False, 'gravity'),
+    'pid_x': (_PID_UNIT, 0.0, 1e4, 3, True, 'law pid: Kp, Ki, Kd of x'),
+    'pid_y': (_PID_UNIT, 0.0, 1e4, 3, True, 'law pid: Kp, Ki, Kd of y'),
+    'pid_z': (_PID_UNIT, 0.0, 1e4, 3, True, 'law pid: Kp, Ki, Kd of z'),
+    'pid_roll': (_PID_UNIT, 0.0, 1e4, 3, True, 'law pid: Kp, Ki, Kd of roll'),
+    'pid_pitch': (_PID_UNIT, 0.0, 1e4, 3, True, 'law pid: Kp, Ki, Kd of pitch'),
+    'pid_yaw': (_PID_UNIT, 0.0, 1e4, 3, True, 'law pid: Kp, Ki, Kd of yaw'),
+    'pid_integ_lim_xyz': ('m s', 0.0, 1e4, 3, True, 'law pid: integral limits x, y, z'),
+    'pid_out_lim_rpy': ('rad/s^2', 0.0, 1e4, 3, True, 'law pid: output limits roll, pitch, yaw'),
+    'rate_max_rad_s': ('rad/s', 0.01, 50.0, 3, False,
+                       'onboard full-stick rate roll, pitch, yaw (PC belief)'),
+    'rate_gain_1_s': ('1/s', 0.01, 1000.0, 3, False,
+                      'onboard rate loop gain roll, pitch, yaw (PC belief)'),
+    'omega_max': ('rad/s', 1.0, 1e5, None, False, 'full-throttle rotor speed (PC belief)'),
+    'dac_full_scale_volts': ('V', 0.1, 10.0, None, False, 'PCL-726 DAC full scale'),
+    'rate_feedforward': ('-', 0.0, 1.0, None, True, 'rate estimate fed forward, weight'),
+}
+
+
+def _row_spec(key, default):
+    unit, lo, hi, length, runtime, what = _ROWS[key]
+    doc = f'{what} (x4_control/pc.py gives the source)'
+    if isinstance(default, bool) or isinstance(default, str):
+        return Spec(key, default, doc, choices=LAWS if key == 'law' else None, unit=unit,
+                    runtime=runtime)
+    if isinstance(default, (list, tuple)):   # ROS arrays cannot be empty: [0] = default
+        default = [float(v) for v in default] or [0.0]
+    else:
+        default = float(default)
+    return Spec(key, default, doc, lo, hi, length=length, unit=unit, runtime=runtime)
+
+
+SPECS = [_row_spec(k, v) for k, v in DEFAULT_PARAMS.items()]
+
 # Pose layout [x, y, z, roll, pitch, yaw]: the angles are differenced modulo 2 pi.
 POSE_WRAP = (False, False, False, True, True, True)
 
 
 def make_params(params=None):
-    """Merge params over ``DEFAULT_PARAMS``; reject unknown keys and unknown laws."""
+    """
+    Merge params over ``DEFAULT_PARAMS``, checked against SPECS (ValueError if bad).
+
+    Unknown keys, values of the wrong type, out of range or non-finite, and unknown laws
+    are refused naming the key, the value and what is allowed.  lqr_gain [0] (a ROS
+    array cannot be empty) means [], the default gain.
+    """
     p = {k: (list(v) if isinstance(v, list) else v) for k, v in DEFAULT_PARAMS.items()}
     if params:
         unknown = sorted(set(params) - set(DEFAULT_PARAMS))
         if unknown:
             raise ValueError(f'unknown PC parameters {unknown}; valid: {sorted(DEFAULT_PARAMS)}')
-        p.update(params)
-    if p['law'] not in LAWS:
-        raise ValueError(f"unknown law {p['law']!r}; valid laws: {', '.join(LAWS)}")
+        p.update(validate(SPECS, params, fill=False))
+    if p['lqr_gain'] == [0.0]:
+        p['lqr_gain'] = []
+    if len(p['lqr_gain']) not in (0, 4):
+        raise ValueError(f"parameter 'lqr_gain': value {p['lqr_gain']!r} not allowed "
+                         '(allowed: 4 values, or [0] for the default gain)')
     return p
+
+
+def check_rules(p):
+    """Build a program from the PC keys of a node parameter dict: ValueError if bad."""
+    PcProgram({k: p[k] for k in DEFAULT_PARAMS if k in p}, n=1)
 
 
 # --- numba row kernels ----------------------------------------------------------------

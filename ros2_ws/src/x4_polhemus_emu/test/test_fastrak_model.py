@@ -288,8 +288,8 @@ def test_ideal_model_is_bitwise_the_numpy_formulation():
 
 
 def test_measure_raises_where_the_record_cannot_be_encoded():
-    m = FastrakModel({'ref_range_m': 1e-300, 'pos_noise_exp': 10.0},
-                     np.random.default_rng(2), n=2)
+    m = FastrakModel({}, np.random.default_rng(2), n=2)
+    m.params.update(ref_range_m=1e-300, pos_noise_exp=10.0)   # past the validator's ranges
     with pytest.raises(ValueError, match='encode_ascii: non-finite'), \
             np.errstate(over='ignore', invalid='ignore'):  # sigma overflows to inf
         m.measure(0.0, SRC + [[0.0, 0.0, 0.3], [0.0, 0.1, 0.2]], [[0, 0, 0, 1]] * 2)

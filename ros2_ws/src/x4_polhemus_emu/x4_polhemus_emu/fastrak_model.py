@@ -41,6 +41,7 @@ import math
 from numba import njit
 import numpy as np
 from x4_common.rotations import quat_from_rpy, rpy_from_quat
+from x4_common.spec import Spec, validate
 
 from .fastrak_record import _round_trip_row, M_PER_INCH, RECORD_BYTES, serial_time_s, \
     si_to_record
@@ -114,52 +115,71 @@ DEFAULT_PARAMS = {
 }
 
 
+# The declaration of every model parameter (type, range, unit, description): the tracker
+# node declares these rows, validate_params and the scenario check use them.  Where the
+# node and this model used to disagree the narrower, physical range was kept: sample
+# period >= 1/120 s (the tracker's 120 Hz cycle), baud one of the Fastrak rates, noise
+# RMS <= 0.1, exponents <= 8, record 5..1000 bytes; the hemisphere is only a direction
+# (normalized), so any non-zero vector is accepted.  All read-only (start-up only).
+SPECS = [
+    Spec('sample_period_s', DEFAULT_PARAMS['sample_period_s'],
+         'PC request period [s] (the tracker cycles at 120 Hz)', 1.0 / 120.0, 1.0),
+    Spec('baud', DEFAULT_PARAMS['baud'], 'RS-232 baud rate [bit/s]', choices=VALID_BAUDS),
+    Spec('processing_latency_s', DEFAULT_PARAMS['processing_latency_s'],
+         'tracker latency before transmission [s]', 0.0, 0.1),
+    Spec('record_bytes', DEFAULT_PARAMS['record_bytes'], 'bytes per record [B]', 5, 1000),
+    Spec('source_position_m', list(DEFAULT_PARAMS['source_position_m']),
+         'source position, world [m]', -10.0, 10.0, length=3),
+    Spec('hemisphere', list(DEFAULT_PARAMS['hemisphere']),
+         'hemisphere direction (H command; normalized, non-zero) [-]', -100.0, 100.0,
+         length=3),
+    Spec('workspace_radius_m', DEFAULT_PARAMS['workspace_radius_m'],
+         'usable sphere radius [m]', 0.01, 10.0),
+    Spec('max_range_m', DEFAULT_PARAMS['max_range_m'],
+         'no record beyond this range [m] (>= workspace_radius_m)', 0.01, 10.0, unit='m'),
+    Spec('pos_noise_ref_m', DEFAULT_PARAMS['pos_noise_ref_m'],
+         'position noise RMS at ref range [m]', 0.0, 0.1),
+    Spec('ang_noise_ref_rad', DEFAULT_PARAMS['ang_noise_ref_rad'],
+         'angle noise RMS at ref range [rad]', 0.0, 0.1),
+    Spec('ref_range_m', DEFAULT_PARAMS['ref_range_m'], 'reference range of the noise spec [m]',
+         0.01, 10.0),
+    Spec('pos_noise_exp', DEFAULT_PARAMS['pos_noise_exp'], 'position noise range exponent [-]',
+         0.0, 8.0),
+    Spec('ang_noise_exp', DEFAULT_PARAMS['ang_noise_exp'], 'angle noise range exponent [-]',
+         0.0, 8.0),
+    Spec('pos_noise_floor_m', DEFAULT_PARAMS['pos_noise_floor_m'],
+         'position noise floor RMS [m]', 0.0, 0.1),
+    Spec('ang_noise_floor_rad', DEFAULT_PARAMS['ang_noise_floor_rad'],
+         'angle noise floor RMS [rad]', 0.0, 0.1),
+    Spec('quantize_record', DEFAULT_PARAMS['quantize_record'],
+         'apply the ASCII record resolution [-]'),
+    Spec('stall_windows', [0.0, 0.0], 'fault injection: flat [t0, t1, ...] s, no record '
+         'for t0 <= t < t1', 0.0, 1e6, unit='s'),
+]
+
+
 def _bad(key, value, allowed):
     return ValueError(f'Fastrak parameter {key!r} = {value!r} invalid: allowed {allowed}')
 
 
-def _float_in(p, key, lo, hi, lo_open=False):
-    v = p[key]
-    interval = ('(' if lo_open else '[') + f'{lo}, {hi}]'
-    if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
-        raise _bad(key, v, 'a number in ' + interval)
-    v = float(v)
-    if not math.isfinite(v) or v > hi or v < lo or (lo_open and v == lo):
-        raise _bad(key, v, interval)
-    return v
-
-
-def _vec3(p, key):
-    try:
-        v = np.asarray(p[key], dtype=float).reshape(-1)
-    except (TypeError, ValueError):
-        raise _bad(key, p[key], 'a list of 3 finite numbers') from None
-    if v.shape != (3,) or not np.all(np.isfinite(v)):
-        raise _bad(key, p[key], 'a list of 3 finite numbers')
-    return v
-
-
-def _stall_windows(value):
-    try:
-        w = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise _bad('stall_windows', value, '[[t0, t1], ...] with t0 <= t1') from None
-    if w.size == 0:
-        return np.zeros((0, 2))
-    if w.ndim == 1 and w.size % 2 == 0:
-        w = w.reshape(-1, 2)
-    if w.ndim != 2 or w.shape[1] != 2 or not np.all(np.isfinite(w)) \
-            or np.any(w[:, 0] > w[:, 1]):
-        raise _bad('stall_windows', value, '[[t0, t1], ...] with finite t0 <= t1')
-    return w
+def _flat_windows(value):
+    """[[t0, t1], ...] or flat [t0, t1, ...] -> flat list (anything else unchanged)."""
+    value = value.tolist() if isinstance(value, np.ndarray) else value
+    if isinstance(value, (list, tuple)) and value and all(
+            isinstance(w, (list, tuple)) for w in value):
+        return [t for w in value for t in (list(w) if len(w) == 2 else [math.nan])]
+    return value
 
 
 def validate_params(p=None) -> dict:
     """
     Check a parameter dict and return the complete, normalized copy.
 
-    Missing keys take DEFAULT_PARAMS values; an unknown key is an error. Raises
-    ValueError naming the key, the value and the allowed range.
+    Missing keys take DEFAULT_PARAMS values; an unknown key is an error. Each value is
+    checked against its SPECS row, then the rules that tie parameters together (the
+    record fits in a sample period, max range beyond the workspace, a non-zero
+    hemisphere, ordered stall windows). Raises ValueError naming the key, the value and
+    what is allowed.
     """
     p = dict(p or {})
     unknown = sorted(set(p) - set(DEFAULT_PARAMS))
@@ -167,42 +187,29 @@ def validate_params(p=None) -> dict:
         raise ValueError(f'unknown Fastrak parameter(s) {unknown}; valid keys: '
                          f'{sorted(DEFAULT_PARAMS)}')
     q = {**DEFAULT_PARAMS, **p}
-    out = {}
-    # The PC cannot usefully poll faster than the 120 Hz tracker cycle (SPEC section 5).
-    out['sample_period_s'] = _float_in(q, 'sample_period_s', 1.0 / 120.0, 1.0)
-    baud = q['baud']
-    if isinstance(baud, bool) or baud not in VALID_BAUDS:
-        raise _bad('baud', baud, f'one of {VALID_BAUDS}')
-    out['baud'] = int(baud)
-    out['processing_latency_s'] = _float_in(q, 'processing_latency_s', 0.0, 0.1)
-    rb = q['record_bytes']
-    if isinstance(rb, bool) or not isinstance(rb, (int, np.integer)) or not 5 <= rb <= 1024:
-        raise _bad('record_bytes', rb, 'an integer in [5, 1024]')
-    out['record_bytes'] = int(rb)
+    q['stall_windows'] = _flat_windows(q['stall_windows'])
+    out = validate(SPECS, q, what='Fastrak parameter', fill=False)
     tx = serial_time_s(out['record_bytes'], out['baud'])
     if tx > out['sample_period_s']:
-        raise _bad('baud', baud, f'a rate that sends {rb} bytes within sample_period_s = '
-                   f'{out["sample_period_s"]} s (takes {tx:.4f} s)')
-    out['source_position_m'] = _vec3(q, 'source_position_m').tolist()
-    h = _vec3(q, 'hemisphere')
-    if np.linalg.norm(h) < 1e-9:
-        raise _bad('hemisphere', q['hemisphere'],
+        raise _bad('baud', out['baud'], f'a rate that sends {out["record_bytes"]} bytes within '
+                   f'sample_period_s = {out["sample_period_s"]} s (takes {tx:.4f} s)')
+    if np.linalg.norm(out['hemisphere']) < 1e-9:
+        raise _bad('hemisphere', out['hemisphere'],
                    'a non-zero vector (hemisphere tracking, H with 0,0,0, is not emulated)')
-    out['hemisphere'] = h.tolist()
-    out['workspace_radius_m'] = _float_in(q, 'workspace_radius_m', 0.0, 10.0, lo_open=True)
-    out['max_range_m'] = _float_in(q, 'max_range_m', out['workspace_radius_m'], 10.0)
-    out['pos_noise_ref_m'] = _float_in(q, 'pos_noise_ref_m', 0.0, 0.1)
-    out['ang_noise_ref_rad'] = _float_in(q, 'ang_noise_ref_rad', 0.0, 0.1)
-    out['ref_range_m'] = _float_in(q, 'ref_range_m', 0.0, 10.0, lo_open=True)
-    out['pos_noise_exp'] = _float_in(q, 'pos_noise_exp', 0.0, 10.0)
-    out['ang_noise_exp'] = _float_in(q, 'ang_noise_exp', 0.0, 10.0)
-    out['pos_noise_floor_m'] = _float_in(q, 'pos_noise_floor_m', 0.0, 0.1)
-    out['ang_noise_floor_rad'] = _float_in(q, 'ang_noise_floor_rad', 0.0, 0.1)
-    if not isinstance(q['quantize_record'], (bool, np.bool_)):
-        raise _bad('quantize_record', q['quantize_record'], 'true or false')
-    out['quantize_record'] = bool(q['quantize_record'])
-    out['stall_windows'] = _stall_windows(q['stall_windows']).tolist()
+    if out['max_range_m'] < out['workspace_radius_m']:
+        raise _bad('max_range_m', out['max_range_m'],
+                   f'>= workspace_radius_m = {out["workspace_radius_m"]}')
+    w = out['stall_windows']
+    if len(w) % 2 or any(t0 > t1 for t0, t1 in zip(w[::2], w[1::2])):
+        raise _bad('stall_windows', p.get('stall_windows', w),
+                   '[[t0, t1], ...] (or flat [t0, t1, ...]) with t0 <= t1')
+    out['stall_windows'] = np.asarray(w, dtype=float).reshape(-1, 2).tolist()
     return out
+
+
+def check_rules(p):
+    """Run validate_params on the model keys of a node parameter dict (ValueError)."""
+    validate_params({k: p[k] for k in DEFAULT_PARAMS if k in p})
 
 
 # Float parameter vector handed to the numba kernels (built once in FastrakModel).

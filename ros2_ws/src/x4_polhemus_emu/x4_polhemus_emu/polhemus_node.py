@@ -34,40 +34,19 @@ from x4_common.ros_params import declare, Spec
 from x4_common.ros_qos import GRAPH_QOS as QOS
 from x4_common.ros_run import run
 from x4_common.ros_time import ns_from_s, ns_from_stamp, stamp
-from x4_polhemus_emu.fastrak_model import (DEFAULT_PARAMS, make_model, MODELS,
-                                           STATUS_HEMISPHERE_FLIP, STATUS_NO_RECORD,
-                                           STATUS_OUTSIDE_WORKSPACE)
+from x4_polhemus_emu.fastrak_model import (check_rules, DEFAULT_PARAMS, make_model, MODELS,
+                                           SPECS as FASTRAK_SPECS, STATUS_HEMISPHERE_FLIP,
+                                           STATUS_NO_RECORD, STATUS_OUTSIDE_WORKSPACE)
 
-P = DEFAULT_PARAMS
 SPECS = [
-    Spec('lockstep', False, 'publish at sampling (delivery time in-band) instead of at delivery'),
-    Spec('model', 'fastrak', 'tracker model', choices=tuple(MODELS)),
-    Spec('seed', 0, 'noise seed (same seed, same noise)', 0, 2**31 - 1, read_only=True),
-    Spec('frame_id', 'world', 'frame of the published pose (Fastrak aligned with the world)'),
-    Spec('sample_period_s', P['sample_period_s'], 'PC request period [s]', 0.001, 1.0),
-    Spec('baud', P['baud'], 'RS-232 baud rate', 2400, 115200),
-    Spec('processing_latency_s', P['processing_latency_s'], 'tracker latency [s]', 0.0, 0.1),
-    Spec('record_bytes', P['record_bytes'], 'bytes per record', 1, 1000),
-    Spec('source_position_m', list(P['source_position_m']), 'source position, world [m]',
-         -10.0, 10.0, length=3),
-    Spec('hemisphere', list(P['hemisphere']), 'hemisphere vector (H command)', -1.0, 1.0,
-         length=3),
-    Spec('workspace_radius_m', P['workspace_radius_m'], 'usable sphere radius [m]', 0.01, 10.0),
-    Spec('max_range_m', P['max_range_m'], 'no record beyond [m]', 0.01, 10.0),
-    Spec('pos_noise_ref_m', P['pos_noise_ref_m'], 'position noise RMS at ref range [m]',
-         0.0, 1.0),
-    Spec('ang_noise_ref_rad', P['ang_noise_ref_rad'], 'angle noise RMS at ref range [rad]',
-         0.0, 1.0),
-    Spec('ref_range_m', P['ref_range_m'], 'reference range of the noise spec [m]', 0.01, 10.0),
-    Spec('pos_noise_exp', P['pos_noise_exp'], 'position noise range exponent', 0.0, 8.0),
-    Spec('ang_noise_exp', P['ang_noise_exp'], 'angle noise range exponent', 0.0, 8.0),
-    Spec('pos_noise_floor_m', P['pos_noise_floor_m'], 'position noise floor RMS [m]', 0.0, 1.0),
-    Spec('ang_noise_floor_rad', P['ang_noise_floor_rad'], 'angle noise floor RMS [rad]',
-         0.0, 1.0),
-    Spec('quantize_record', P['quantize_record'], 'apply the ASCII record resolution'),
-    Spec('stall_windows', [0.0, 0.0], 'fault injection: flat [t0, t1, ...] s, no record '
-         'for t0 <= t < t1', 0.0, 1e6),
-]
+    Spec('lockstep', False, 'publish at sampling (delivery time in-band) instead of at delivery',
+         unit='-'),
+    Spec('model', 'fastrak', 'tracker model', choices=tuple(MODELS), unit='-'),
+    Spec('seed', 0, 'noise seed (same seed, same noise)', 0, 2**31 - 1, read_only=True,
+         unit='-'),
+    Spec('frame_id', 'world', 'frame of the published pose (Fastrak aligned with the world)',
+         unit='-'),
+] + FASTRAK_SPECS   # the model's rows: declared once, in fastrak_model.py (pure)
 STATUS_TEXT = {0: 'ok', STATUS_OUTSIDE_WORKSPACE: 'outside the 90 cm workspace',
                STATUS_HEMISPHERE_FLIP: 'hemisphere flip (position signs inverted)',
                STATUS_NO_RECORD: 'no record'}
@@ -85,7 +64,7 @@ class PolhemusNode(Node):
 
     def __init__(self):
         super().__init__('x4_polhemus')
-        p = declare(self, SPECS)
+        p = declare(self, SPECS, check_rules)   # all read-only: the model is built once
         self.p = p
         params = {k: p[k] for k in DEFAULT_PARAMS if k in p}
         params['stall_windows'] = [] if p['stall_windows'] == [0.0, 0.0] else p['stall_windows']

@@ -111,7 +111,8 @@ def test_nan_input_holds_last_good():
 
 def test_validate_params():
     assert ob.validate_params({'omega_max': 800})['omega_max'] == 800.0
-    with pytest.raises(ValueError, match=r"'mass_kg' = -1.0 out of range.*\(0.0, 100.0\]"):
+    with pytest.raises(ValueError,
+                       match=r"'mass_kg': value -1.0 not allowed.*\[0.001, 100.0\] kg"):
         ob.validate_params({'mass_kg': -1.0})
     with pytest.raises(ValueError, match='rate_gain_1_s'):
         ob.validate_params({'rate_gain_1_s': [10.0, 10.0]})

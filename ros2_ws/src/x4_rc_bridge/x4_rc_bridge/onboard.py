@@ -31,6 +31,7 @@ import math
 
 from numba import njit
 import numpy as np
+from x4_common.spec import Spec, validate
 
 DEFAULT_PARAMS = {
     # Full-stick rate command [rad/s] roll, pitch, yaw, and rate loop gain [1/s]:
@@ -59,19 +60,28 @@ DEFAULT_PARAMS = {
 }
 GRAVITY_M_S2 = 9.81  # seed 001 Table 1
 
-# (low exclusive, high inclusive) accepted ranges; assumption: generous physical bounds.
-PARAM_RANGES = {
-    'rate_max_rad_s': (0.0, 50.0),
-    'rate_gain_1_s': (0.0, 1000.0),
-    'mass_kg': (0.0, 100.0),
-    'arm_m': (0.0, 10.0),
-    'k_thrust': (0.0, 1.0),
-    'b_drag': (0.0, 1.0),
-    'ixx': (0.0, 100.0),
-    'iyy': (0.0, 100.0),
-    'izz': (0.0, 100.0),
-    'omega_max': (0.0, 1e5),
+# The declaration of every onboard parameter (type, range, unit, description): the
+# rc_bridge node declares these rows, validate_params and the scenario check use them.
+# Inclusive, finite, strictly positive physical bounds (the node used to accept
+# [1e-9, 1e6] for all of them; these narrower ones win).  All read-only: the firmware
+# constants are fixed at start-up.
+_RANGES = {  # key: (unit, lo, hi, what)
+    'rate_max_rad_s': ('rad/s', 0.01, 50.0, 'full-stick rate command roll, pitch, yaw'),
+    'rate_gain_1_s': ('1/s', 0.01, 1000.0, 'rate loop gain roll, pitch, yaw'),
+    'mass_kg': ('kg', 1e-3, 100.0, 'mixer: nominal mass'),
+    'arm_m': ('m', 1e-3, 10.0, 'mixer: nominal arm length l'),
+    'k_thrust': ('N s^2/rad^2', 1e-12, 1.0, 'mixer: nominal thrust coefficient k'),
+    'b_drag': ('N m s^2/rad^2', 1e-14, 1.0, 'mixer: nominal drag-torque coefficient b'),
+    'ixx': ('kg m^2', 1e-7, 100.0, 'rate loop: nominal inertia about x'),
+    'iyy': ('kg m^2', 1e-7, 100.0, 'rate loop: nominal inertia about y'),
+    'izz': ('kg m^2', 1e-7, 100.0, 'rate loop: nominal inertia about z'),
+    'omega_max': ('rad/s', 1.0, 1e5, 'full-throttle rotor speed'),
 }
+SPECS = [Spec(k, [float(x) for x in DEFAULT_PARAMS[k]] if isinstance(DEFAULT_PARAMS[k], list)
+              else float(DEFAULT_PARAMS[k]),
+              f'onboard: {what} (x4_rc_bridge/onboard.py gives the source)', lo, hi,
+              length=3 if isinstance(DEFAULT_PARAMS[k], list) else None, unit=unit)
+         for k, (unit, lo, hi, what) in _RANGES.items()]
 VECTOR_KEYS = ('rate_max_rad_s', 'rate_gain_1_s')  # three entries: roll, pitch, yaw
 NEUTRAL_STICKS = np.array([0.0, 0.0, 0.0, 0.0])  # centred, throttle closed
 RPY = [0, 1, 3]  # stick columns roll, pitch, yaw
@@ -81,29 +91,11 @@ def validate_params(params=None):
     """
     Return a full parameter dict (defaults filled in).
 
-    Raises ValueError naming the key, the value and the accepted range for a value out
-    of range or non-finite, a wrong vector length, or an unknown key.
+    Raises ValueError naming the key, the value and the accepted range (SPECS) for a
+    value out of range, non-finite or of the wrong type, a wrong vector length, or an
+    unknown key.
     """
-    p = {k: (list(v) if isinstance(v, list) else v) for k, v in DEFAULT_PARAMS.items()}
-    params = dict(params or {})
-    unknown = set(params) - set(p)
-    if unknown:
-        raise ValueError(f'unknown onboard parameter(s) {sorted(unknown)}; '
-                         f'expected {sorted(p)}')
-    p.update(params)
-    for key, (lo, hi) in PARAM_RANGES.items():
-        value = p[key]
-        try:
-            arr = np.asarray(value, dtype=float)
-        except (TypeError, ValueError):
-            arr = np.array([np.nan])
-        shape = (3,) if key in VECTOR_KEYS else ()
-        what = 'each of 3 entries' if shape else 'value'
-        if arr.shape != shape or not np.all((arr > lo) & (arr <= hi)):
-            raise ValueError(f'onboard parameter {key!r} = {value!r} out of range: '
-                             f'{what} must be in ({lo}, {hi}]')
-        p[key] = arr.tolist() if shape else float(arr)
-    return p
+    return validate(SPECS, params, what='onboard parameter')
 
 
 def allocation_matrix(params):

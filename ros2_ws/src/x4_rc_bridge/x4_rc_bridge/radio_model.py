@@ -19,6 +19,7 @@ models a missing frame that way.
 import numbers
 
 import numpy as np
+from x4_common.spec import Spec
 
 CHANNELS = ('roll', 'pitch', 'throttle', 'yaw')
 ALIASES = {'aileron': 'roll', 'elevator': 'pitch', 'rudder': 'yaw'}
@@ -55,7 +56,20 @@ DEFAULT_RADIO_PARAMS = {
     # Per-channel mode, 'auto' (PC via the DAC) or 'manual' (pilot); missing = manual.
     'modes': {},
 }
-FRAME_S_RANGE = (0.001, 0.1)  # assumption: accepted range for experiments [s]
+MODES = ('manual', 'auto')
+# The declaration of the radio parameters of the rc_bridge node (type, range, unit,
+# description, run-time changeability); validate_radio_params and the scenario check use
+# the same rows.  The PPM frame: Futaba 20-22.5 ms; assumption: 5-100 ms accepted for
+# experiments (the node's range; this module used to accept 1 ms, the node refused it).
+SPECS = [
+    Spec('ppm_frame_s', DEFAULT_RADIO_PARAMS['frame_s'],
+         'PPM frame period [s] (Futaba 20-22.5 ms)', 0.005, 0.1),
+    Spec('pilot_sticks', [0.0, 0.0, 0.0, 0.0], 'pilot sticks before any x4/pilot/sticks '
+         'message, roll, pitch, throttle, yaw', -1.0, 1.0, length=4, unit='-', runtime=True),
+] + [Spec(f'mode_{c}', 'manual', f'{c} channel: manual (pilot) or auto (PC)', choices=MODES,
+          unit='-', runtime=True) for c in CHANNELS]
+FRAME_SPEC = SPECS[0]
+FRAME_S_RANGE = (FRAME_SPEC.lo, FRAME_SPEC.hi)  # [s]
 
 _NAMES_TEXT = 'roll, pitch, throttle, yaw (aliases aileron, elevator, rudder)'
 
@@ -178,11 +192,10 @@ def validate_radio_params(params):
         raise ValueError(f'unknown radio parameter(s) {sorted(unknown)}; '
                          f'expected {sorted(p)}')
     p.update(params)
-    lo, hi = FRAME_S_RANGE
-    frame_s = p['frame_s']
-    if not (isinstance(frame_s, numbers.Real) and lo <= frame_s <= hi):
-        raise ValueError(f"radio parameter 'frame_s' = {frame_s!r} out of range "
-                         f'[{lo}, {hi}] s')
+    frame_s = FRAME_SPEC.normalize(p['frame_s'])
+    if FRAME_SPEC.reason(frame_s):
+        raise ValueError(f"radio parameter 'frame_s' = {frame_s!r} not allowed (allowed: "
+                         f'{FRAME_SPEC.allowed()}; node parameter {FRAME_SPEC.name})')
     p['frame_s'] = float(frame_s)
     p['modes'] = dict(p['modes'] or {})
     parse_modes(p['modes'])

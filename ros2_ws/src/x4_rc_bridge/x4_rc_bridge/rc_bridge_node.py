@@ -31,27 +31,18 @@ import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import Imu, JointState, Joy
 
-from x4_common.ros_params import declare, on_set_checker, Spec
+from x4_common.ros_params import declare, Spec
 from x4_common.ros_qos import GRAPH_QOS as QOS
 from x4_common.ros_run import run
 from x4_common.ros_time import ns_from_s, ns_from_stamp, stamp
-from x4_rc_bridge.onboard import DEFAULT_PARAMS as ONBOARD, Onboard
-from x4_rc_bridge.radio_model import CHANNELS, NEUTRAL_STICKS, Radio
+from x4_rc_bridge.onboard import DEFAULT_PARAMS as ONBOARD, Onboard, SPECS as ONBOARD_SPECS
+from x4_rc_bridge.radio_model import CHANNELS, NEUTRAL_STICKS, Radio, SPECS as RADIO_SPECS
 
-MODES = ('manual', 'auto')
 ROTOR_NAMES = ['rotor_1', 'rotor_2', 'rotor_3', 'rotor_4']
-SPECS = [
-    Spec('lockstep', False, 'wait for the DAC value of every PPM frame before answering'),
-    Spec('ppm_frame_s', 0.022, 'PPM frame period [s] (Futaba 20-22.5 ms)', 0.005, 0.1),
-    Spec('pilot_sticks', [0.0, 0.0, 0.0, 0.0], 'pilot sticks before any x4/pilot/sticks '
-         'message [roll, pitch, throttle, yaw]', -1.0, 1.0, length=4),
-]
-SPECS += [Spec(f'mode_{c}', 'manual', f'{c} channel: manual (pilot) or auto (PC)',
-               choices=MODES) for c in CHANNELS]
-SPECS += [Spec(k, [float(x) for x in v] if isinstance(v, list) else float(v),
-               f'onboard parameter {k} (x4_rc_bridge/onboard.py gives unit and source)',
-               1e-9, 1e6, length=3 if isinstance(v, list) else None)
-          for k, v in ONBOARD.items()]
+# Declared once, in the pure modules: radio_model.SPECS (frame, pilot sticks, channel
+# modes: the last two settable at run time) and onboard.SPECS (read-only).
+SPECS = [Spec('lockstep', False, 'wait for the DAC value of every PPM frame before answering',
+              unit='-')] + RADIO_SPECS + ONBOARD_SPECS
 
 
 def _sticks(msg, what, log):
@@ -87,20 +78,10 @@ class RcBridgeNode(Node):
         self.create_subscription(Joy, 'x4/pc/channels', self.on_pc, QOS)
         self.create_subscription(Joy, 'x4/pilot/sticks', self.on_pilot, QOS)
         self.create_subscription(Imu, 'x4/imu', self.on_imu, QOS)
-        self.add_on_set_parameters_callback(on_set_checker(SPECS, self._check_set))
-        self.add_post_set_parameters_callback(self._apply_set)
+        self.add_post_set_parameters_callback(self._apply_set)   # checks: declare()
         self.get_logger().info(f'radio ready: modes {modes}')
 
     # --- parameters ---------------------------------------------------------------------
-    @staticmethod
-    def _check_set(param):
-        if param.name.startswith('mode_') and param.name[5:] not in CHANNELS:
-            return (f'unknown channel {param.name[5:]!r}; expected one of '
-                    f"{', '.join(CHANNELS)}")
-        if param.name in ('lockstep', 'ppm_frame_s') or param.name in ONBOARD:
-            return f'parameter {param.name!r} can only be set at start-up'
-        return ''
-
     def _apply_set(self, params):
         for prm in params:
             if prm.name.startswith('mode_'):

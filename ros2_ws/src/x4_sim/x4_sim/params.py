@@ -14,6 +14,7 @@ Draganflyer III, so the motor lag and speed limit are documented assumptions.
 import math
 
 import numpy as np
+from x4_common.spec import Spec, validate
 
 DEFAULT_PARAMS = {
     # [kg] seed 001 Table 1: A = 1/m = 2.1368 -> m = 0.468 (Luukkonen)
@@ -47,24 +48,83 @@ DEFAULT_PARAMS = {
     'omega_max': 1000.0,
 }
 
-# Allowed range of each key: (low, high, low_inclusive). Drag and rotor inertia may be 0
-# (switches the effect off); everything else must be strictly positive and finite.
-PARAM_RANGES = {
-    'mass_kg': (0.0, math.inf, False),
-    'arm_m': (0.0, math.inf, False),
-    'k_thrust': (0.0, math.inf, False),
-    'b_drag': (0.0, math.inf, False),
-    'rotor_inertia': (0.0, math.inf, True),
-    'ixx': (0.0, math.inf, False),
-    'iyy': (0.0, math.inf, False),
-    'izz': (0.0, math.inf, False),
-    'drag_x': (0.0, math.inf, True),
-    'drag_y': (0.0, math.inf, True),
-    'drag_z': (0.0, math.inf, True),
-    'g': (0.0, math.inf, False),
-    'motor_tau_s': (0.0, math.inf, False),
-    'omega_max': (0.0, math.inf, False),
+# The declaration of every parameter of the plant node (type, range, unit, description,
+# run-time changeability): the node declares these rows, validate_params and the
+# scenario check (x4_tools.scenario) use them.  Ranges are inclusive and finite (a ROS
+# range needs finite ends): drag and rotor inertia may be 0 (switches the effect off),
+# everything else is strictly positive within generous physical bounds.  All are
+# read-only: the plant is built once, at start-up.
+_PHYS = {  # key: (unit, lo, hi, what)
+    'mass_kg': ('kg', 1e-3, 100.0, 'vehicle mass m'),
+    'arm_m': ('m', 1e-3, 10.0, 'rotor-to-centre distance l'),
+    'k_thrust': ('N s^2/rad^2', 1e-12, 1.0, 'thrust coefficient k, f_i = k w_i^2'),
+    'b_drag': ('N m s^2/rad^2', 1e-14, 1.0, 'rotor drag-torque coefficient b'),
+    'rotor_inertia': ('kg m^2', 0.0, 1.0, 'rotor inertia I_M about its axis (0: off)'),
+    'ixx': ('kg m^2', 1e-7, 100.0, 'body inertia about x'),
+    'iyy': ('kg m^2', 1e-7, 100.0, 'body inertia about y'),
+    'izz': ('kg m^2', 1e-7, 100.0, 'body inertia about z'),
+    'drag_x': ('kg/s', 0.0, 100.0, 'linear translational drag A_x (0: off)'),
+    'drag_y': ('kg/s', 0.0, 100.0, 'linear translational drag A_y (0: off)'),
+    'drag_z': ('kg/s', 0.0, 100.0, 'linear translational drag A_z (0: off)'),
+    'g': ('m/s^2', 0.1, 100.0, 'gravity'),
+    'motor_tau_s': ('s', 1e-4, 10.0, 'first-order motor lag'),
+    'omega_max': ('rad/s', 1.0, 1e5, 'rotor speed limit'),
 }
+PARAM_SPECS = [Spec(k, float(DEFAULT_PARAMS[k]), f'plant: {what} (x4_sim/params.py gives '
+                    'the source)', lo, hi, unit=unit) for k, (unit, lo, hi, what) in _PHYS.items()]
+NODE_SPECS = [
+    Spec('lockstep', False, 'advance only when the onboard electronics answered each imu',
+         unit='-'),
+    Spec('lockstep_wait_topics', ['/x4/imu:1'],
+         'lockstep start condition: "topic:count" subscribers needed before t = 0', unit='-'),
+    Spec('dt_s', 0.001, 'RK4 integration step [s]', 1e-5, 0.001),
+    Spec('imu_period_s', 0.02, 'onboard gyro sample period = plant/onboard exchange [s] '
+         '(a multiple of dt_s)', 0.001, 0.1, unit='s'),
+    Spec('clock_period_s', 0.005, '/clock period [s]; in real time also the wall-timer tick '
+         '(a multiple of dt_s; divides imu_period_s or is a multiple of it)', 0.001, 1.0,
+         unit='s'),
+    Spec('truth_period_s', 0.017, 'ground-truth publication period [s] (tracker samples it; '
+         'a multiple of dt_s)', 0.001, 1.0, unit='s'),
+    Spec('real_time_factor', 1.0, 'real-time mode: simulated seconds per wall second [-]',
+         0.01, 100.0),
+    Spec('end_time_s', 0.0, 'stop advancing at this simulated time [s] (0: never)',
+         0.0, 1e6, unit='s'),
+    Spec('initial_position_m', [0.0, 0.0, 0.0], 'initial position, world ENU [m]',
+         -10.0, 10.0, length=3),
+    Spec('initial_rpy_rad', [0.0, 0.0, 0.0], 'initial roll, pitch, yaw [rad]',
+         -3.1416, 3.1416, length=3),
+    Spec('disturbances_yaml', '[]',
+         'hand pushes, YAML list of {t_s, axis, delta_m|delta_deg, hold_s}', unit='-'),
+    Spec('frame_id', 'world', 'world frame id (REP 105)', unit='-'),
+    Spec('child_frame_id', 'base_link', 'body frame id (REP 105)', unit='-'),
+]
+SPECS = NODE_SPECS + PARAM_SPECS   # the plant node's table, in declaration order
+
+
+def _multiple(name, period_s, dt_s):
+    if round(period_s * 1e9) % round(dt_s * 1e9):
+        raise ValueError(f'parameter {name!r}: {period_s} s is not a multiple of '
+                         f'dt_s = {dt_s} s')
+
+
+def check_rules(p):
+    """
+    Cross-parameter rules of the plant node (ValueError naming the parameter).
+
+    p: the node's complete parameter dict (SPECS names).  Every period is a whole
+    number of RK4 steps, the /clock period divides the imu period or is a multiple of
+    it, and the motor lag is not shorter than one step (RK4 stays stable).
+    """
+    for name in ('imu_period_s', 'truth_period_s', 'clock_period_s'):
+        _multiple(name, p[name], p['dt_s'])
+    imu_ns, clock_ns = round(p['imu_period_s'] * 1e9), round(p['clock_period_s'] * 1e9)
+    if imu_ns % clock_ns and clock_ns % imu_ns:
+        raise ValueError(f"parameter 'clock_period_s': {p['clock_period_s']} s neither "
+                         f"divides nor is a multiple of imu_period_s = {p['imu_period_s']} s")
+    if p['motor_tau_s'] < p['dt_s']:
+        raise ValueError(f"parameter 'motor_tau_s': {p['motor_tau_s']} s is shorter than "
+                         f"dt_s = {p['dt_s']} s")
+
 
 # Order of the entries of params_vector() (the numba kernels index it with these).
 PARAM_ORDER = (
@@ -76,41 +136,21 @@ P_DX, P_DY, P_DZ, P_G, P_TAU, P_WMAX = range(8, 14)
 NP = len(PARAM_ORDER)
 
 
-def _range_text(key):
-    low, high, incl = PARAM_RANGES[key]
-    return '%s%g, %g)' % ('[' if incl else '(', low, high)
-
-
 def validate_params(params):
     """
     Check a complete parameter dict and return a validated copy of float values.
 
-    Raises ValueError naming the key, its value and the allowed range when a key is
-    missing, unknown, not a real number, non-finite or out of range.
+    Raises ValueError naming the key, its value and the allowed range (PARAM_SPECS)
+    when a key is missing, unknown, not a real number, non-finite or out of range.
     """
     if not isinstance(params, dict):
         raise ValueError('params must be a dict, got %s' % type(params).__name__)
-    unknown = sorted(set(params) - set(PARAM_RANGES))
-    if unknown:
-        raise ValueError('unknown parameter key(s) %s; allowed keys: %s'
-                         % (unknown, sorted(PARAM_RANGES)))
-    out = {}
-    for key in PARAM_ORDER:
-        if key not in params:
-            raise ValueError('missing parameter %r (allowed range %s)' % (key, _range_text(key)))
-        value = params[key]
-        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer,
-                                                             np.floating)):
-            raise ValueError('parameter %r = %r is not a real number (allowed range %s)'
-                             % (key, value, _range_text(key)))
-        value = float(value)
-        low, high, incl = PARAM_RANGES[key]
-        ok = math.isfinite(value) and value < high and (value >= low if incl else value > low)
-        if not ok:
-            raise ValueError('parameter %r = %r out of range: allowed %s'
-                             % (key, value, _range_text(key)))
-        out[key] = value
-    return out
+    missing = [s for s in PARAM_SPECS if s.name not in params]
+    if missing:
+        raise ValueError('missing parameter %r (allowed: %s)'
+                         % (missing[0].name, missing[0].allowed()))
+    v = validate(PARAM_SPECS, params, what='plant parameter', fill=False)
+    return {key: v[key] for key in PARAM_ORDER}
 
 
 def make_params(overrides=None):

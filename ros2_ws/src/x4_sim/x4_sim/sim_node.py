@@ -29,50 +29,17 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 
-from x4_common.ros_params import declare, on_set_checker, Spec
+from x4_common.ros_params import declare
 from x4_common.ros_qos import GRAPH_QOS as QOS
 from x4_common.ros_run import run
 from x4_common.ros_time import ns_from_s, ns_from_stamp, s_from_ns, stamp
 from x4_sim.disturbances import HandPushes, parse_schedule
 from x4_sim.dynamics import Plant
-from x4_sim.params import DEFAULT_PARAMS, PARAM_RANGES
+from x4_sim.params import check_rules, DEFAULT_PARAMS, SPECS as PARAM_TABLE
 import yaml
 
 
-SPECS = [
-    Spec('lockstep', False, 'advance only when the onboard electronics answered each imu'),
-    Spec('lockstep_wait_topics', ['/x4/imu:1'],
-         'lockstep start condition: "topic:count" subscribers needed before t = 0'),
-    Spec('dt_s', 0.001, 'RK4 integration step [s]', 1e-5, 0.001),
-    Spec('imu_period_s', 0.02, 'onboard gyro sample period = plant/onboard exchange [s]',
-         0.001, 0.1),
-    Spec('clock_period_s', 0.005, '/clock period [s]; in real time also the wall-timer tick '
-         '(divides imu_period_s or is a multiple of it)', 0.001, 1.0),
-    Spec('truth_period_s', 0.017, 'ground-truth publication period [s] (tracker samples it)',
-         0.001, 1.0),
-    Spec('real_time_factor', 1.0, 'real-time mode: simulated seconds per wall second',
-         0.01, 100.0),
-    Spec('end_time_s', 0.0, 'stop advancing at this simulated time [s] (0: never)',
-         0.0, 1e6),
-    Spec('initial_position_m', [0.0, 0.0, 0.0], 'initial position, world ENU [m]',
-         -10.0, 10.0, length=3),
-    Spec('initial_rpy_rad', [0.0, 0.0, 0.0], 'initial roll, pitch, yaw [rad]',
-         -3.1416, 3.1416, length=3),
-    Spec('disturbances_yaml', '[]',
-         'hand pushes, YAML list of {t_s, axis, delta_m|delta_deg, hold_s}'),
-    Spec('frame_id', 'world', 'world frame id (REP 105)'),
-    Spec('child_frame_id', 'base_link', 'body frame id (REP 105)'),
-]
-SPECS += [Spec(k, float(v), f'plant parameter {k} (x4_sim/params.py gives the source)',
-               PARAM_RANGES[k][0], 1e9 if PARAM_RANGES[k][1] == float('inf')
-               else PARAM_RANGES[k][1])
-          for k, v in DEFAULT_PARAMS.items()]
-
-
-def _multiple(name, period_ns, dt_ns):
-    if period_ns % dt_ns:
-        raise ValueError(f'parameter {name!r}: {period_ns * 1e-9} s is not a multiple of '
-                         f'dt_s = {dt_ns * 1e-9} s')
+SPECS = PARAM_TABLE   # declared once, in x4_sim/params.py (pure)
 
 
 class SimNode(Node):
@@ -80,18 +47,12 @@ class SimNode(Node):
 
     def __init__(self):
         super().__init__('x4_sim')
-        p = declare(self, SPECS)
+        p = declare(self, SPECS, check_rules)   # all read-only: built once, here
         self.p = p
         self.dt_ns = ns_from_s(p['dt_s'])
         self.imu_ns = ns_from_s(p['imu_period_s'])
         self.truth_ns = ns_from_s(p['truth_period_s'])
-        _multiple('imu_period_s', self.imu_ns, self.dt_ns)
-        _multiple('truth_period_s', self.truth_ns, self.dt_ns)
         self.clock_ns = ns_from_s(p['clock_period_s'])
-        _multiple('clock_period_s', self.clock_ns, self.dt_ns)
-        if self.imu_ns % self.clock_ns and self.clock_ns % self.imu_ns:
-            raise ValueError(f"parameter 'clock_period_s': {p['clock_period_s']} s neither "
-                             f"divides nor is a multiple of imu_period_s = {p['imu_period_s']} s")
         self.end_ns = ns_from_s(p['end_time_s'])
         try:
             schedule = parse_schedule(yaml.safe_load(p['disturbances_yaml']) or [])
@@ -116,7 +77,6 @@ class SimNode(Node):
         self.pub_dist = self.create_publisher(WrenchStamped, 'x4/disturbance', QOS)
         self.create_subscription(JointState, 'x4/motors', self.on_motors, QOS)
         self.create_subscription(WrenchStamped, 'x4/external_wrench', self.on_wrench, QOS)
-        self.add_on_set_parameters_callback(on_set_checker(SPECS, self._read_only))
         self.imu_msg = Imu()
         self.imu_msg.header.frame_id = p['child_frame_id']
         self.imu_msg.orientation_covariance[0] = -1.0   # REP 145: no orientation estimate
@@ -131,12 +91,6 @@ class SimNode(Node):
             f"plant ready: dt {p['dt_s']} s, imu {p['imu_period_s']} s, truth "
             f"{p['truth_period_s']} s, {len(schedule)} hand pushes, "
             f"{'lockstep' if p['lockstep'] else 'real time'}")
-
-    @staticmethod
-    def _read_only(param):
-        if param.name in ('lockstep', 'dt_s', 'imu_period_s', 'truth_period_s'):
-            return f'parameter {param.name!r} can only be set at start-up'
-        return ''
 
     @staticmethod
     def _parse_wait(items):
