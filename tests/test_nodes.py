@@ -159,3 +159,53 @@ def test_controller_fed_from_a_bag(ros):
     assert 0.5 < got[-1].axes[2] < 0.75            # hover throttle from recorded records
     _stop(p)
     ros.destroy_subscription(sub)
+
+
+def test_wall_clock_controller_says_use_sim_time_once(ros):
+    """Issue 6 item 7: a PC on wall time fed simulated stamps logs one clear error."""
+    from diagnostic_msgs.msg import DiagnosticArray
+    from geometry_msgs.msg import PoseStamped
+    from sensor_msgs.msg import TimeReference
+    from x4_common.ros_qos import GRAPH_QOS
+    from x4_common.ros_time import stamp
+    diags = []
+    sub = ros.create_subscription(DiagnosticArray, '/x4/pc/diagnostics', diags.append,
+                                  GRAPH_QOS)
+    pub_pose = ros.create_publisher(PoseStamped, '/x4/polhemus/pose', GRAPH_QOS)
+    pub_rx = ros.create_publisher(TimeReference, '/x4/polhemus/rx', GRAPH_QOS)
+    p = _start(ros, 'x4_control', 'controller_node')     # no use_sim_time: wall clock
+    assert _spin_until(ros, lambda: ros.count_subscribers('/x4/polhemus/rx') >= 1)
+    t0 = time.monotonic()
+    k = 0
+    while time.monotonic() - t0 < 4.0:               # 17 ms transactions, in real time
+        t = 1_000_000_000 + k * 17_000_000
+        pose = PoseStamped()
+        pose.header.stamp = stamp(t)
+        pose.pose.position.z = 0.2
+        pose.pose.orientation.w = 1.0
+        pub_pose.publish(pose)
+        rx = TimeReference(source='fastrak', time_ref=stamp(t))
+        rx.header.stamp = stamp(t + 8_000_000)
+        pub_rx.publish(rx)
+        k += 1
+        rclpy_spin_for(ros, 0.017)
+    values = {kv.key: kv.value for kv in diags[-1].status[0].values} if diags else {}
+    out = _stop(p)
+    assert [line for line in out.splitlines() if 'use_sim_time' in line][0].startswith(
+        '[ERROR]')
+    assert sum('use_sim_time' in line for line in out.splitlines()) == 1, out
+    stopped = out.count('tracker records stopped')
+    faults = int(values.get('fault_count', 0))
+    assert faults > 50 and stopped <= 3, (faults, stopped, out)   # was one line each
+    assert int(values['clock_mismatch_count']) >= k - 5, values
+    for x in (pub_pose, pub_rx):
+        ros.destroy_publisher(x)
+    ros.destroy_subscription(sub)
+
+
+def rclpy_spin_for(node, seconds):
+    """Spin node for about seconds."""
+    import rclpy
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        rclpy.spin_once(node, timeout_sec=max(0.0, end - time.monotonic()))

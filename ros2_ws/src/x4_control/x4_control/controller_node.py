@@ -25,6 +25,7 @@ import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import Joy, TimeReference
 
+from x4_common.ros_log import ClockCheck, LogLimiter
 from x4_common.ros_params import declare, Spec
 from x4_common.ros_qos import GRAPH_QOS as QOS
 from x4_common.ros_run import run
@@ -57,6 +58,8 @@ class ControllerNode(Node):
         self.record_delay_ns = 0          # delivery - sampling of the last record
         self.last_fault = False
         self.last_diag_ns = None
+        self.logs = LogLimiter(self.get_logger())   # repeated faults: counted, rate-limited
+        self.clock_check = ClockCheck(self)          # real time: clock vs delivery stamps
         self.pub = self.create_publisher(Joy, 'x4/pc/channels', QOS)
         self.pub_diag = self.create_publisher(DiagnosticArray, 'x4/pc/diagnostics', QOS)
         self.create_subscription(PoseStamped, 'x4/polhemus/pose', self.on_pose, QOS)
@@ -84,8 +87,10 @@ class ControllerNode(Node):
 
     def on_rx(self, msg):
         """Store a delivery time reference until its pose (if any) arrives."""
-        self.rxs[ns_from_stamp(msg.time_ref)] = (ns_from_stamp(msg.header.stamp),
-                                                 msg.source != 'none')
+        delivery = ns_from_stamp(msg.header.stamp)
+        if not self.p['lockstep']:      # the watchdog runs on the clock: it must agree
+            self.clock_check.check(delivery)
+        self.rxs[ns_from_stamp(msg.time_ref)] = (delivery, msg.source != 'none')
         self._process()
 
     def _process(self):
@@ -102,8 +107,8 @@ class ControllerNode(Node):
                     pose, valid = _pose6(row), True
                 else:
                     self.rejected += 1
-                    self.get_logger().error(f'rejected non-finite tracker pose at {t_ns} ns; '
-                                            'DAC holds its last value')
+                    self.logs.log('rejected_pose', 'error', 'rejected non-finite tracker '
+                                  f'pose at {t_ns} ns; DAC holds its last value')
             sticks, status = self.pc.on_sample(t_ns * 1e-9, pose, np.array([valid]))
             self._publish(sticks[0], bool(status['fault'][0]), delivery)
             self._diagnostics(delivery, status)
@@ -127,17 +132,19 @@ class ControllerNode(Node):
         fault = bool(status['fault'][0])
         if fault != self.last_fault:
             if fault:
-                self.get_logger().error('tracker records stopped: safe action (attitude '
-                                        'neutral, throttle ramping down)')
+                self.logs.log('fault', 'error', f'tracker records stopped at {t_ns * 1e-9:.3f} '
+                              's: safe action (attitude neutral, throttle ramping down)')
             else:
-                self.get_logger().info('tracker records resumed: control restored')
+                self.logs.log('recovery', 'info', f'tracker records resumed at '
+                              f'{t_ns * 1e-9:.3f} s: control restored')
         if fault == self.last_fault and self.last_diag_ns is not None \
                 and t_ns - self.last_diag_ns < 10**9:
             return
         self.last_fault, self.last_diag_ns = fault, t_ns
         values = {'law': status['law'], 'fault': fault, 'age_s': f"{status['age_s'][0]:.3f}",
                   'rejected_poses': self.rejected,
-                  'throttle_volts': f"{status['throttle_volts'][0]:.4f}"}
+                  'throttle_volts': f"{status['throttle_volts'][0]:.4f}",
+                  **self.logs.values(), **self.clock_check.values()}
         d = DiagnosticStatus(level=DiagnosticStatus.ERROR if fault else DiagnosticStatus.OK,
                              name='x4_controller: pc', hardware_id='pc',
                              message='tracker timeout: safe action' if fault else 'ok',

@@ -30,6 +30,7 @@ import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import TimeReference
 
+from x4_common.ros_log import ClockCheck, LogLimiter
 from x4_common.ros_params import declare, Spec
 from x4_common.ros_qos import GRAPH_QOS as QOS
 from x4_common.ros_run import run
@@ -79,6 +80,8 @@ class PolhemusNode(Node):
         self.counts = {'samples': 0, 'no_record': 0, 'outside': 0, 'flips': 0}
         self.last_status = None
         self.last_diag_ns = None
+        self.logs = LogLimiter(self.get_logger())   # status flapping: rate-limited logs
+        self.clock_check = ClockCheck(self)          # real time: clock vs truth stamps
         self.pub_pose = self.create_publisher(PoseStamped, 'x4/polhemus/pose', QOS)
         self.pub_rx = self.create_publisher(TimeReference, 'x4/polhemus/rx', QOS)
         self.pub_diag = self.create_publisher(DiagnosticArray, 'x4/polhemus/diagnostics', QOS)
@@ -93,12 +96,15 @@ class PolhemusNode(Node):
         t_ns = ns_from_stamp(msg.header.stamp)
         if t_ns < self.next_sample_ns:
             return
+        if not self.p['lockstep']:      # delivery waits on the clock: it must agree
+            self.clock_check.check(t_ns)
         pp, q = msg.pose.pose.position, msg.pose.pose.orientation
         pos = np.array([[pp.x, pp.y, pp.z]])
         quat = np.array([[q.x, q.y, q.z, q.w]])
         if not (np.all(np.isfinite(pos)) and np.all(np.isfinite(quat))):
             self.rejected += 1
-            self.get_logger().error(f'rejected non-finite truth at {t_ns} ns; sample skipped')
+            self.logs.log('rejected_truth', 'error',
+                          f'rejected non-finite truth at {t_ns} ns; sample skipped')
             return
         self.next_sample_ns = (t_ns // self.period_ns + 1) * self.period_ns
         meas = self.model.measure(t_ns * 1e-9, pos, quat)
@@ -149,15 +155,15 @@ class PolhemusNode(Node):
             text = (f'tracker status at {t_ns * 1e-9:.3f} s: {describe(status)} '
                     f'(range {range_m:.3f} m)')
             if status == 0:
-                self.get_logger().info(text)
+                self.logs.log('status_ok', 'info', text)
             else:
-                self.get_logger().warn(text)
+                self.logs.log('status_fault', 'warning', text)
         self.last_status, self.last_diag_ns = status, t_ns
         level = (DiagnosticStatus.OK if status == 0 else DiagnosticStatus.ERROR
                  if status & STATUS_NO_RECORD else DiagnosticStatus.WARN)
         values = {'status_mask': status, 'range_m': f'{range_m:.4f}',
                   'latency_s': f'{self.model.latency_s:.6f}', 'rejected_truth': self.rejected,
-                  **self.counts}
+                  **self.counts, **self.logs.values(), **self.clock_check.values()}
         d = DiagnosticStatus(level=level, name='x4_polhemus: fastrak', message=describe(status),
                              hardware_id='polhemus_fastrak_station_1',
                              values=[KeyValue(key=k, value=str(v)) for k, v in values.items()])

@@ -31,6 +31,7 @@ import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import Imu, JointState, Joy
 
+from x4_common.ros_log import LogLimiter
 from x4_common.ros_params import declare, Spec
 from x4_common.ros_qos import GRAPH_QOS as QOS
 from x4_common.ros_run import run
@@ -45,11 +46,12 @@ SPECS = [Spec('lockstep', False, 'wait for the DAC value of every PPM frame befo
               unit='-')] + RADIO_SPECS + ONBOARD_SPECS
 
 
-def _sticks(msg, what, log):
+def _sticks(msg, what, logs):
     a = np.asarray(msg.axes, dtype=float)
     if a.shape != (4,) or not np.all(np.isfinite(a)):
-        log.error(f'rejected {what} {list(msg.axes)}: needs 4 finite axes [roll, pitch, '
-                  'throttle, yaw]; holding the last good values')
+        logs.log('rejected_' + what.replace(' ', '_'), 'error',
+                 f'rejected {what} {list(msg.axes)}: needs 4 finite axes [roll, pitch, '
+                 'throttle, yaw]; holding the last good values')
         return None
     return a
 
@@ -72,6 +74,7 @@ class RcBridgeNode(Node):
         self.next_frame = 0                   # index of the next frame to latch
         self.imu_queue = deque()              # lockstep: imu samples awaiting a DAC value
         self.rejected = 0
+        self.logs = LogLimiter(self.get_logger())   # repeated bad input: rate-limited
         self.pub_motors = self.create_publisher(JointState, 'x4/motors', QOS)
         self.pub_frame = self.create_publisher(Joy, 'x4/rc/frame', QOS)
         self.pub_diag = self.create_publisher(DiagnosticArray, 'x4/rc/diagnostics', QOS)
@@ -95,7 +98,7 @@ class RcBridgeNode(Node):
     def on_pc(self, msg):
         """Take a DAC write of the PC."""
         t = ns_from_stamp(msg.header.stamp)
-        a = _sticks(msg, 'PC channels', self.get_logger())
+        a = _sticks(msg, 'PC channels', self.logs)
         if a is None:
             self.rejected += 1
             a = self.dac[-1][1]
@@ -106,7 +109,7 @@ class RcBridgeNode(Node):
 
     def on_pilot(self, msg):
         """Take the pilot's sticks."""
-        a = _sticks(msg, 'pilot sticks', self.get_logger())
+        a = _sticks(msg, 'pilot sticks', self.logs)
         if a is None:
             self.rejected += 1
             return
@@ -118,7 +121,8 @@ class RcBridgeNode(Node):
         gyro = np.array([w.x, w.y, w.z])
         if not np.all(np.isfinite(gyro)):
             self.rejected += 1
-            self.get_logger().error('rejected non-finite gyro sample; onboard loop holds')
+            self.logs.log('rejected_gyro', 'error',
+                          'rejected non-finite gyro sample; onboard loop holds')
         self.imu_queue.append((ns_from_stamp(msg.header.stamp), gyro))
         self._drain()
 
@@ -163,7 +167,7 @@ class RcBridgeNode(Node):
         values = {f'mode_{c}': 'auto' if a else 'manual' for c, a in zip(CHANNELS, auto)}
         values.update(rejected=self.rejected + self.radio.rejected,
                       onboard_rejected=int(self.onboard.rejected[0]),
-                      mixer_saturated=bool(self.onboard.saturated[0]))
+                      mixer_saturated=bool(self.onboard.saturated[0]), **self.logs.values())
         d = DiagnosticStatus(level=DiagnosticStatus.OK, name='x4_rc_bridge: radio',
                              hardware_id='futaba_72mhz_ppm', message='ok',
                              values=[KeyValue(key=k, value=str(v)) for k, v in values.items()])

@@ -29,6 +29,7 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 
+from x4_common.ros_log import LogLimiter
 from x4_common.ros_params import declare
 from x4_common.ros_qos import GRAPH_QOS as QOS
 from x4_common.ros_run import run
@@ -69,6 +70,7 @@ class SimNode(Node):
         self.ext_wrench = np.zeros((1, 6))
         self.hand = np.zeros((1, 6))
         self.rejected = 0
+        self.logs = LogLimiter(self.get_logger())   # repeated bad input: rate-limited
         self.waiting_for = None          # lockstep: stamp of the motor command needed next
 
         self.pub_clock = self.create_publisher(Clock, '/clock', QOS)
@@ -121,16 +123,17 @@ class SimNode(Node):
         cmd = np.asarray(msg.velocity, dtype=float)
         if cmd.shape != (4,) or not np.all(np.isfinite(cmd)):
             self.rejected += 1
-            self.get_logger().error(f'rejected motor command {list(msg.velocity)}: needs 4 '
-                                    'finite rotor speeds; holding the last good one')
+            self.logs.log('rejected_motors', 'error', f'rejected motor command '
+                          f'{list(msg.velocity)}: needs 4 finite rotor speeds; holding the '
+                          'last good one')
             if not self.p['lockstep']:
                 return
             cmd = self.omega_cmd[0]
         t_msg = ns_from_stamp(msg.header.stamp)
         if self.p['lockstep']:
             if t_msg != self.waiting_for:
-                self.get_logger().warn(f'lockstep: ignored motor command stamped {t_msg} ns '
-                                       f'(waiting for {self.waiting_for} ns)')
+                self.logs.log('ignored_motors', 'warning', f'lockstep: ignored motor command '
+                              f'stamped {t_msg} ns (waiting for {self.waiting_for} ns)')
                 return
             self.omega_cmd[0] = cmd
             self.waiting_for = None
@@ -161,7 +164,8 @@ class SimNode(Node):
                       msg.wrench.torque.x, msg.wrench.torque.y, msg.wrench.torque.z])
         if not np.all(np.isfinite(w)):
             self.rejected += 1
-            self.get_logger().error('rejected non-finite external wrench; keeping the last')
+            self.logs.log('rejected_wrench', 'error',
+                          'rejected non-finite external wrench; keeping the last')
             return
         self.ext_wrench[0] = w
 
