@@ -6,7 +6,7 @@ x4_controller:
     lockstep: false  # watchdog on transactions instead of the clock [-] (allowed: true or false; read-only: start-up only)
     law: nested_saturation  # control law (x4_control/pc.py gives the source) [-] (allowed: a string one of nested_saturation, lqr, pid; settable at run time)
     period_s: 0.017  # sample period T (x4_control/pc.py gives the source) [s] (allowed: a number in [0.001, 1.0] s; read-only: start-up only)
-    setpoint_m: [0.0, 0.0, 0.2]  # hover set-point x, y, z (x4_control/pc.py gives the source) [m] (allowed: a list of 3 values, each a number in [-10.0, 10.0] m; settable at run time)
+    setpoint_m: [0.0, 0.0, 0.2]  # hover set-point x, y, z (x4_control/pc.py gives the source) [m] (allowed: a list of 3 values, each a number in [-100.0, 100.0] m; settable at run time)
     yaw_setpoint_rad: 0.0  # yaw set-point psi_d (x4_control/pc.py gives the source) [rad] (allowed: a number in [-3.1416, 3.1416] rad; settable at run time)
     ns_bounds_roll: [2.0, 1.0, 0.2, 0.1]  # nested saturation bounds b_phi1..4 (x4_control/pc.py gives the source) [rad/s^2] (allowed: a list of 4 values, each a number in [0.0, 100.0] rad/s^2; settable at run time)
     ns_bounds_pitch: [2.0, 1.0, 0.2, 0.1]  # nested saturation bounds b_theta1..4 (x4_control/pc.py gives the source) [rad/s^2] (allowed: a list of 4 values, each a number in [0.0, 100.0] rad/s^2; settable at run time)

@@ -74,7 +74,8 @@ _PID_UNIT = '1/s^2, 1/s^3, 1/s'
 _ROWS = {  # key: (unit, lo, hi, length, runtime, what)
     'law': ('-', None, None, None, True, 'control law'),
     'period_s': ('s', 0.001, 1.0, None, False, 'sample period T'),
-    'setpoint_m': ('m', -10.0, 10.0, 3, True, 'hover set-point x, y, z'),
+    # seed 000's simulated figures fly to z_d = 20 m (x4_lab reproduces them): +-100 m
+    'setpoint_m': ('m', -100.0, 100.0, 3, True, 'hover set-point x, y, z'),
     'yaw_setpoint_rad': ('rad', -3.1416, 3.1416, None, True, 'yaw set-point psi_d'),
     'ns_bounds_roll': ('rad/s^2', 0.0, 100.0, 4, True, 'nested saturation bounds b_phi1..4'),
     'ns_bounds_pitch': ('rad/s^2', 0.0, 100.0, 4, True,
