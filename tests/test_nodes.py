@@ -203,6 +203,35 @@ def test_wall_clock_controller_says_use_sim_time_once(ros):
     ros.destroy_subscription(sub)
 
 
+def test_wall_clock_tracker_says_use_sim_time_once(ros):
+    """The tracker in real time delivers on its clock: a wall clock is named once."""
+    from diagnostic_msgs.msg import DiagnosticArray
+    from nav_msgs.msg import Odometry
+    from x4_common.ros_qos import GRAPH_QOS
+    from x4_common.ros_time import stamp
+    diags = []
+    sub = ros.create_subscription(DiagnosticArray, '/x4/polhemus/diagnostics', diags.append,
+                                  GRAPH_QOS)
+    pub = ros.create_publisher(Odometry, '/x4/truth/odom', GRAPH_QOS)
+    p = _start(ros, 'x4_polhemus_emu', 'polhemus_node')     # no use_sim_time
+    assert _spin_until(ros, lambda: ros.count_subscribers('/x4/truth/odom') >= 1)
+    for k in range(30):
+        m = Odometry()
+        m.header.stamp = stamp(1_000_000_000 + k * 17_000_000)
+        m.pose.pose.position.z = 0.2
+        m.pose.pose.orientation.w = 1.0
+        pub.publish(m)
+        rclpy_spin_for(ros, 0.017)
+    assert _spin_until(ros, lambda: diags, timeout=10)
+    values = {kv.key: kv.value for kv in diags[-1].status[0].values}
+    out = _stop(p)
+    lines = [line for line in out.splitlines() if 'use_sim_time' in line]
+    assert len(lines) == 1 and lines[0].startswith('[ERROR]'), out
+    assert int(values['clock_mismatch_count']) >= 1, values
+    ros.destroy_publisher(pub)
+    ros.destroy_subscription(sub)
+
+
 def rclpy_spin_for(node, seconds):
     """Spin node for about seconds."""
     import rclpy

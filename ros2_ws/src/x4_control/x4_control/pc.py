@@ -113,7 +113,9 @@ _ROWS = {  # key: (unit, lo, hi, length, runtime, what)
 
 
 def _row_spec(key, default):
-    unit, lo, hi, length, runtime, what = _ROWS[key]
+    # A key without a row gets a generic read-only one (no unit: test_params flags it).
+    unit, lo, hi, length, runtime, what = _ROWS.get(
+        key, (None, -1e6, 1e6, None, False, f'PC parameter {key}'))
     doc = f'{what} (x4_control/pc.py gives the source)'
     if isinstance(default, bool) or isinstance(default, str):
         return Spec(key, default, doc, choices=LAWS if key == 'law' else None, unit=unit,

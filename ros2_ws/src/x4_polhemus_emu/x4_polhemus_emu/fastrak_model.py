@@ -188,7 +188,10 @@ def validate_params(p=None) -> dict:
                          f'{sorted(DEFAULT_PARAMS)}')
     q = {**DEFAULT_PARAMS, **p}
     q['stall_windows'] = _flat_windows(q['stall_windows'])
-    out = validate(SPECS, q, what='Fastrak parameter', fill=False)
+    rows = {s.name for s in SPECS}
+    out = validate(SPECS, {k: v for k, v in q.items() if k in rows},
+                   what='Fastrak parameter', fill=False)
+    out.update({k: v for k, v in q.items() if k not in rows})   # keys without a row yet
     tx = serial_time_s(out['record_bytes'], out['baud'])
     if tx > out['sample_period_s']:
         raise _bad('baud', out['baud'], f'a rate that sends {out["record_bytes"]} bytes within '
