@@ -29,6 +29,7 @@ from x4_common.ros_log import ClockCheck, LogLimiter
 from x4_common.ros_params import declare, Spec
 from x4_common.ros_qos import GRAPH_QOS as QOS
 from x4_common.ros_run import run
+from x4_common.ros_spool import create_publisher, create_subscription
 from x4_common.ros_time import ns_from_stamp, stamp
 from x4_common.rotations import rpy_from_quat
 from x4_control.pc import check_rules, DEFAULT_PARAMS, PcProgram, SPECS as PC_SPECS
@@ -60,10 +61,10 @@ class ControllerNode(Node):
         self.last_diag_ns = None
         self.logs = LogLimiter(self.get_logger())   # repeated faults: counted, rate-limited
         self.clock_check = ClockCheck(self)          # real time: clock vs delivery stamps
-        self.pub = self.create_publisher(Joy, 'x4/pc/channels', QOS)
-        self.pub_diag = self.create_publisher(DiagnosticArray, 'x4/pc/diagnostics', QOS)
-        self.create_subscription(PoseStamped, 'x4/polhemus/pose', self.on_pose, QOS)
-        self.create_subscription(TimeReference, 'x4/polhemus/rx', self.on_rx, QOS)
+        self.pub = create_publisher(self, Joy, 'x4/pc/channels', QOS)
+        self.pub_diag = create_publisher(self, DiagnosticArray, 'x4/pc/diagnostics', QOS)
+        create_subscription(self, PoseStamped, 'x4/polhemus/pose', self.on_pose, QOS)
+        create_subscription(self, TimeReference, 'x4/polhemus/rx', self.on_rx, QOS)
         self.add_post_set_parameters_callback(self._apply_set)
         if not self.p['lockstep']:
             self.create_timer(self.p['period_s'], self.on_tick)   # simulated clock

@@ -34,6 +34,7 @@ from x4_common.ros_log import ClockCheck, LogLimiter
 from x4_common.ros_params import declare, Spec
 from x4_common.ros_qos import GRAPH_QOS as QOS
 from x4_common.ros_run import run
+from x4_common.ros_spool import create_publisher, create_subscription
 from x4_common.ros_time import ns_from_s, ns_from_stamp, stamp
 from x4_polhemus_emu.fastrak_model import (check_rules, DEFAULT_PARAMS, make_model, MODELS,
                                            SPECS as FASTRAK_SPECS, STATUS_HEMISPHERE_FLIP,
@@ -82,10 +83,10 @@ class PolhemusNode(Node):
         self.last_diag_ns = None
         self.logs = LogLimiter(self.get_logger())   # status flapping: rate-limited logs
         self.clock_check = ClockCheck(self)          # real time: clock vs truth stamps
-        self.pub_pose = self.create_publisher(PoseStamped, 'x4/polhemus/pose', QOS)
-        self.pub_rx = self.create_publisher(TimeReference, 'x4/polhemus/rx', QOS)
-        self.pub_diag = self.create_publisher(DiagnosticArray, 'x4/polhemus/diagnostics', QOS)
-        self.create_subscription(Odometry, 'x4/truth/odom', self.on_truth, QOS)
+        self.pub_pose = create_publisher(self, PoseStamped, 'x4/polhemus/pose', QOS)
+        self.pub_rx = create_publisher(self, TimeReference, 'x4/polhemus/rx', QOS)
+        self.pub_diag = create_publisher(self, DiagnosticArray, 'x4/polhemus/diagnostics', QOS)
+        create_subscription(self, Odometry, 'x4/truth/odom', self.on_truth, QOS)
         if not p['lockstep']:
             self.create_timer(0.001, self._flush)    # on the simulated clock
         self.get_logger().info(f"tracker ready: '{p['model']}', period {p['sample_period_s']} s, "

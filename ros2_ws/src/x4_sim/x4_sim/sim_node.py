@@ -33,7 +33,9 @@ from x4_common.ros_log import LogLimiter
 from x4_common.ros_params import declare
 from x4_common.ros_qos import GRAPH_QOS as QOS
 from x4_common.ros_run import run
+from x4_common.ros_spool import create_publisher, create_subscription, spool_of
 from x4_common.ros_time import ns_from_s, ns_from_stamp, s_from_ns, stamp
+from x4_common.timing import Lateness
 from x4_sim.disturbances import HandPushes, parse_schedule
 from x4_sim.dynamics import Plant
 from x4_sim.params import check_rules, DEFAULT_PARAMS, SPECS as PARAM_TABLE
@@ -73,12 +75,12 @@ class SimNode(Node):
         self.logs = LogLimiter(self.get_logger())   # repeated bad input: rate-limited
         self.waiting_for = None          # lockstep: stamp of the motor command needed next
 
-        self.pub_clock = self.create_publisher(Clock, '/clock', QOS)
-        self.pub_imu = self.create_publisher(Imu, 'x4/imu', QOS)
-        self.pub_odom = self.create_publisher(Odometry, 'x4/truth/odom', QOS)
-        self.pub_dist = self.create_publisher(WrenchStamped, 'x4/disturbance', QOS)
-        self.create_subscription(JointState, 'x4/motors', self.on_motors, QOS)
-        self.create_subscription(WrenchStamped, 'x4/external_wrench', self.on_wrench, QOS)
+        self.pub_clock = create_publisher(self, Clock, '/clock', QOS)
+        self.pub_imu = create_publisher(self, Imu, 'x4/imu', QOS)
+        self.pub_odom = create_publisher(self, Odometry, 'x4/truth/odom', QOS)
+        self.pub_dist = create_publisher(self, WrenchStamped, 'x4/disturbance', QOS)
+        create_subscription(self, JointState, 'x4/motors', self.on_motors, QOS)
+        create_subscription(self, WrenchStamped, 'x4/external_wrench', self.on_wrench, QOS)
         self.imu_msg = Imu()
         self.imu_msg.header.frame_id = p['child_frame_id']
         self.imu_msg.orientation_covariance[0] = -1.0   # REP 145: no orientation estimate
@@ -87,7 +89,10 @@ class SimNode(Node):
             self.wait_since = time.monotonic()
             self.start_timer = self.create_timer(0.05, self._try_start)
         else:
-            self.create_timer(s_from_ns(self.clock_ns) / p['real_time_factor'], self._rt_tick)
+            tick_s = s_from_ns(self.clock_ns) / p['real_time_factor']
+            self.ticks = Lateness(ns_from_s(tick_s))
+            self.wall0_ns = None         # wall time of simulated t = 0 (the first tick)
+            self.create_timer(tick_s, self._rt_tick)
             self._publish_frame()
         self.get_logger().info(
             f"plant ready: dt {p['dt_s']} s, imu {p['imu_period_s']} s, truth "
@@ -173,8 +178,26 @@ class SimNode(Node):
     def _rt_tick(self):
         if self.end_ns and self.t_ns >= self.end_ns:
             return
+        now = time.monotonic_ns()
+        if self.wall0_ns is None:
+            self.wall0_ns = now - int(self.t_ns / self.p['real_time_factor'])
+        self.ticks.record(now - self.wall0_ns - int(self.t_ns / self.p['real_time_factor']))
         self._advance_to(self.t_ns + min(self.clock_ns, self.imu_ns))
         self._publish_frame()
+
+    def close(self):
+        """Real time: report how late the wall ticks were (log and the run's spool)."""
+        if self.p['lockstep']:
+            return
+        s = self.ticks.summary()
+        spool = spool_of(self)
+        if spool is not None:
+            spool.stats['wall_ticks'] = s
+        if s['events'] and not s['real_time_kept']:
+            self.get_logger().warn(
+                f"real time not kept: {s['late_by_more_than_a_period']} of {s['events']} "
+                f"wall ticks late by more than a period (p99 {s['p99_ms']} ms, max "
+                f"{s['max_ms']} ms)")
 
     # --- integration --------------------------------------------------------------------
     def _advance_to(self, t_target):
