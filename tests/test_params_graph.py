@@ -164,3 +164,24 @@ def test_controller_setpoint_takes_effect(graph):
     assert not r.successful and 'read-only' in r.reason
     for x in (sub, pub_pose, pub_rx):
         graph.destroy_subscription(x) if x is sub else graph.destroy_publisher(x)
+
+
+def test_in_process_sets_are_checked_too(graph):
+    """Node.set_parameters (no service) goes through the same on-set check."""
+    import rclpy
+    from rclpy.parameter import Parameter
+    from x4_common.ros_params import declare
+    from x4_rc_bridge.radio_model import SPECS
+    spec = {s.name: s for s in SPECS}['pilot_sticks']
+    node = rclpy.create_node('x4_param_in_process')
+    try:
+        declare(node, SPECS)
+        bad = [0.0, 0.0, float('nan'), 0.0]       # rclpy does not range-check arrays
+        (r,) = node.set_parameters([Parameter('pilot_sticks', value=bad)])
+        assert not r.successful and r.reason == spec.check(bad), r.reason
+        (r,) = node.set_parameters([Parameter('pilot_sticks', value=[0.0, 0.0, 0.5, 0.0])])
+        assert r.successful, r.reason
+        (r,) = node.set_parameters([Parameter('ppm_frame_s', value=0.02)])
+        assert not r.successful and 'read-only' in r.reason
+    finally:
+        node.destroy_node()

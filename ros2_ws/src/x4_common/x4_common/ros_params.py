@@ -62,7 +62,7 @@ def _guard_sets(node, specs, rules):
     tab = table(specs)
     rclpy_set = node.set_parameters_atomically    # what the parameter service calls
 
-    def guarded(parameter_list):
+    def refuse(parameter_list):
         trial = None
         for p in parameter_list:
             s = tab.get(p.name)
@@ -79,8 +79,14 @@ def _guard_sets(node, specs, rules):
                     reason = str(e)
             if reason:
                 return SetParametersResult(successful=False, reason=reason)
-        return rclpy_set(parameter_list)
+        return None
+
+    def guarded(parameter_list):
+        return refuse(parameter_list) or rclpy_set(parameter_list)
     node.set_parameters_atomically = guarded
+    # The same checks as an on-set callback, for in-process Node.set_parameters calls.
+    node.add_on_set_parameters_callback(
+        lambda params: refuse(params) or SetParametersResult(successful=True))
 
 
 def on_set_checker(specs, extra=None):
