@@ -109,10 +109,10 @@ def test_read_only_refused_run_time_accepted(graph, key):
 
 def test_channel_mode_takes_effect(graph):
     from diagnostic_msgs.msg import DiagnosticArray
-    from x4_common.ros_qos import GRAPH_QOS
+    from x4_common.ros_qos import subscription_qos
     got = []
     sub = graph.create_subscription(DiagnosticArray, '/x4/rc/diagnostics', got.append,
-                                    GRAPH_QOS)
+                                    subscription_qos('/x4/rc/diagnostics'))
 
     def mode(name):
         vals = [{kv.key: kv.value for kv in m.status[0].values} for m in got]

@@ -27,7 +27,6 @@ from sensor_msgs.msg import Joy, TimeReference
 
 from x4_common.ros_log import ClockCheck, LogLimiter
 from x4_common.ros_params import declare, Spec
-from x4_common.ros_qos import GRAPH_QOS as QOS
 from x4_common.ros_run import run
 from x4_common.ros_spool import create_publisher, create_subscription
 from x4_common.ros_time import ns_from_stamp, stamp
@@ -61,10 +60,10 @@ class ControllerNode(Node):
         self.last_diag_ns = None
         self.logs = LogLimiter(self.get_logger())   # repeated faults: counted, rate-limited
         self.clock_check = ClockCheck(self)          # real time: clock vs delivery stamps
-        self.pub = create_publisher(self, Joy, 'x4/pc/channels', QOS)
-        self.pub_diag = create_publisher(self, DiagnosticArray, 'x4/pc/diagnostics', QOS)
-        create_subscription(self, PoseStamped, 'x4/polhemus/pose', self.on_pose, QOS)
-        create_subscription(self, TimeReference, 'x4/polhemus/rx', self.on_rx, QOS)
+        self.pub = create_publisher(self, Joy, 'x4/pc/channels')
+        self.pub_diag = create_publisher(self, DiagnosticArray, 'x4/pc/diagnostics')
+        create_subscription(self, PoseStamped, 'x4/polhemus/pose', self.on_pose)
+        create_subscription(self, TimeReference, 'x4/polhemus/rx', self.on_rx)
         self.add_post_set_parameters_callback(self._apply_set)
         if not self.p['lockstep']:
             self.create_timer(self.p['period_s'], self.on_tick)   # simulated clock

@@ -4,7 +4,7 @@
 x4_sim:
   ros__parameters:
     lockstep: false  # advance only when the onboard electronics answered each imu [-] (allowed: true or false; read-only: start-up only)
-    lockstep_wait_topics: ['/x4/imu:1']  # lockstep start condition: "topic:count" subscribers needed before t = 0 [-] (allowed: a list of any number of values, each a string; read-only: start-up only)
+    lockstep_wait_topics: ['']  # start condition (both modes): "topic:count" subscribers needed before t = 0; [""]: start at once [-] (allowed: a list of any number of values, each a string; read-only: start-up only)
     dt_s: 0.001  # RK4 integration step [s] (allowed: a number in [1e-05, 0.001] s; read-only: start-up only)
     imu_period_s: 0.02  # onboard gyro sample period = plant/onboard exchange [s] (a multiple of dt_s) (allowed: a number in [0.001, 0.1] s; read-only: start-up only)
     clock_period_s: 0.005  # /clock period [s]; in real time also the wall-timer tick (a multiple of dt_s; divides imu_period_s or is a multiple of it) (allowed: a number in [0.001, 1.0] s; read-only: start-up only)

@@ -75,8 +75,9 @@ PARAM_SPECS = [Spec(k, float(DEFAULT_PARAMS[k]), f'plant: {what} (x4_sim/params.
 NODE_SPECS = [
     Spec('lockstep', False, 'advance only when the onboard electronics answered each imu',
          unit='-'),
-    Spec('lockstep_wait_topics', ['/x4/imu:1'],
-         'lockstep start condition: "topic:count" subscribers needed before t = 0', unit='-'),
+    Spec('lockstep_wait_topics', [''],
+         'start condition (both modes): "topic:count" subscribers needed before t = 0; '
+         '[""]: start at once', unit='-'),
     Spec('dt_s', 0.001, 'RK4 integration step [s]', 1e-5, 0.001),
     Spec('imu_period_s', 0.02, 'onboard gyro sample period = plant/onboard exchange [s] '
          '(a multiple of dt_s)', 0.001, 0.1, unit='s'),
