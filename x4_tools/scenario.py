@@ -15,6 +15,8 @@ A scenario is a YAML mapping (see scenarios/*.yaml and README):
     tracker: {model: fastrak, ...}              # x4_polhemus_emu parameters
     plant: {...}                                # x4_sim parameters
     radio: {...}                                # x4_rc_bridge parameters
+    serial_link: auto              # '' (default) | auto | a path: the PC reads the
+                                   # Fastrak through a pty (real time only; README)
 
 Every value is checked with the same Spec table the receiving node declares (one
 source of truth for types and ranges) and with the pure models' validators, before any
@@ -37,7 +39,8 @@ from x4_sim.params import check_rules as sim_rules
 from x4_sim.sim_node import SPECS as SIM_SPECS
 
 TOP_KEYS = {'name', 'description', 'duration_s', 'seed', 'mode', 'initial', 'channels',
-            'pilot_sticks', 'disturbances', 'controller', 'tracker', 'plant', 'radio'}
+            'pilot_sticks', 'disturbances', 'controller', 'tracker', 'plant', 'radio',
+            'serial_link'}
 MODES = ('lockstep', 'realtime')
 NODES = ('sim', 'polhemus', 'controller', 'rc_bridge')
 # Parameters the launcher owns (set from top-level fields), not settable in sections:
@@ -45,7 +48,8 @@ NODES = ('sim', 'polhemus', 'controller', 'rc_bridge')
 OWNED = {'lockstep': 'mode', 'lockstep_wait_topics': 'the launcher',
          'initial_position_m': 'initial.position_m', 'initial_rpy_rad': 'initial.rpy_deg',
          'disturbances_yaml': 'disturbances', 'end_time_s': 'duration_s', 'seed': 'seed',
-         'pilot_sticks': 'pilot_sticks', **{f'mode_{c}': 'channels' for c in CHANNELS}}
+         'pilot_sticks': 'pilot_sticks', **{f'mode_{c}': 'channels' for c in CHANNELS},
+         'serial_link': 'serial_link', 'input': 'serial_link', 'serial_port': 'serial_link'}
 # section -> (node, the node's Spec table, the node's cross-parameter rules or None)
 SECTIONS = {'plant': ('sim', SIM_SPECS, sim_rules),
             'tracker': ('polhemus', TRACKER_SPECS, tracker_rules),
@@ -156,6 +160,7 @@ def validate(raw, default_name='scenario'):
     except ValueError as e:
         raise ScenarioError(f'scenario field disturbances: {e}') from None
     sc['disturbances'] = dist
+    sc['serial_link'] = _serial_link(raw.get('serial_link', ''), sc['mode'])
     sc['sections'] = {section: _section(section, raw.get(section), specs)
                       for section, (_, specs, _) in SECTIONS.items()}
     _check_nodes(sc)
@@ -187,7 +192,18 @@ def _check_nodes(sc):
                 raise ScenarioError(f'scenario field {section}: {e}') from None
 
 
-def node_params(sc, lockstep_wait_topics):
+def _serial_link(value, mode):
+    if value in ('', None, False):
+        return ''
+    if not isinstance(value, str):
+        _err('serial_link', value, "'' | auto | a path")
+    if mode != 'realtime':
+        _err('serial_link', value, 'only with mode: realtime (the bytes move on the wall '
+             'clock; lockstep is not kept across the pty)')
+    return value
+
+
+def node_params(sc, lockstep_wait_topics, out_dir=None):
     """Per-node ROS parameter dicts for a validated scenario."""
     lock = sc['mode'] == 'lockstep'
     sim = dict(sc['sections']['plant'], lockstep=lock, end_time_s=sc['duration_s'],
@@ -201,6 +217,21 @@ def node_params(sc, lockstep_wait_topics):
     control = dict(sc['sections']['controller'], lockstep=lock)
     radio = dict(sc['sections']['radio'], lockstep=lock, pilot_sticks=sc['pilot_sticks'],
                  **{f'mode_{c}': m for c, m in sc['modes'].items()})
+    if sc.get('serial_link'):
+        _serial_params(sc['serial_link'], out_dir, tracker, control)
     for d in (tracker, control, radio):
         d['use_sim_time'] = True
     return {'sim': sim, 'polhemus': tracker, 'controller': control, 'rc_bridge': radio}
+
+
+def _serial_params(link, out_dir, tracker, control):
+    """The tracker opens the pty at link ('auto': <out>/fastrak.tty), the PC reads it."""
+    from x4_polhemus_emu.fastrak_model import DEFAULT_PARAMS as FT
+    path = str(Path(out_dir or '.') / 'fastrak.tty') if link == 'auto' else str(link)
+    tracker['serial_link'] = path
+    control.update(input='serial', serial_port=path,
+                   serial_baud=int(tracker.get('serial_baud') or tracker.get('baud', FT['baud'])),
+                   serial_source_position_m=[float(v) for v in tracker.get(
+                       'source_position_m', FT['source_position_m'])],
+                   serial_hemisphere=[float(v) for v in tracker.get('hemisphere',
+                                                                    FT['hemisphere'])])

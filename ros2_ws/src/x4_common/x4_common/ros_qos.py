@@ -31,7 +31,7 @@ def publisher_qos(topic) -> QoSProfile:
 
 
 def subscription_qos(topic, lockstep=False) -> QoSProfile:
-    """Return the QoS of a subscription: transient-local exchanges in lockstep, else volatile."""
+    """Return a subscription QoS: transient-local exchanges in lockstep, else volatile."""
     c = qos_class(topic)
     if c == 'exchange' and not lockstep:
         return _profile(PROFILES[c]['depth'], 'volatile')
