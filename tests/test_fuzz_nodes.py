@@ -78,6 +78,12 @@ def _make(ros, cls, pubs):
     ros.append(node)
     node.log = Log()
     node.get_logger = lambda: node.log
+    limiter = getattr(node, 'logs', None)     # the rate-limited log (x4_common/ros_log.py)
+    if limiter is not None:                   # every event it counts is seen here, logged
+        def seen(kind, level, text):          # or rate-limited alike
+            node.log.lines.append((level, text))
+            return True
+        limiter.log = seen
     for name in pubs:
         setattr(node, name, Pub())
     if hasattr(node, '_try_start'):    # the plant: start real time now (no peers awaited)

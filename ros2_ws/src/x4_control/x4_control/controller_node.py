@@ -27,57 +27,32 @@ import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import Joy, TimeReference
 
-from x4_common.ros_params import declare, on_set_checker, Spec
+from x4_common.ros_log import ClockCheck, LogLimiter
+from x4_common.ros_params import declare, Spec
 from x4_common.ros_run import run
 from x4_common.ros_spool import create_publisher, create_subscription
 from x4_common.ros_time import ns_from_stamp, stamp
 from x4_common.rotations import rpy_from_quat
-from x4_control.pc import DEFAULT_PARAMS, LAWS, PcProgram
+from x4_control.pc import check_rules, DEFAULT_PARAMS, PcProgram, SPECS as PC_SPECS
 
-# Allowed ranges of the PC parameters (defaults and sources: pc.py, calibration.py).
-RANGES = {
-    'period_s': (0.001, 1.0), 'setpoint_m': (-10.0, 10.0), 'yaw_setpoint_rad': (-3.1416, 3.1416),
-    'ns_bounds_roll': (0.0, 100.0), 'ns_bounds_pitch': (0.0, 100.0), 'lqr_gain': (-1e4, 1e4),
-    'a_z1': (0.0, 10.0), 'a_z2': (0.0, 10.0), 'a_psi1': (0.0, 100.0), 'a_psi2': (0.0, 100.0),
-    'hover_volts': (0.0, 5.0), 'watchdog_periods': (1.0, 100.0),
-    'safe_descent_rate': (0.0, 10.0), 'g': (0.1, 100.0), 'rate_max_rad_s': (0.01, 100.0),
-    'rate_gain_1_s': (0.01, 1000.0), 'omega_max': (1.0, 1e5),
-    'dac_full_scale_volts': (0.1, 10.0),
-}
 # The tracker reports positions within max_range_m (<= 10 m) of a source within 10 m of
 # the origin, as unit quaternions; anything far outside is a corrupt pose.
 MAX_POSITION_M = 1e3
 QUAT_NORM_TOL = 1e-3
-LENGTHS = {'setpoint_m': 3, 'ns_bounds_roll': 4, 'ns_bounds_pitch': 4,
-           'rate_max_rad_s': 3, 'rate_gain_1_s': 3}
-
-
-def _spec(key, default):
-    doc = f'PC parameter {key} (x4_control/pc.py gives unit and source)'
-    if key == 'law':
-        return Spec(key, default, 'control law', choices=LAWS)
-    if isinstance(default, bool):
-        return Spec(key, default, doc)
-    if isinstance(default, (list, tuple)):
-        lo, hi = RANGES.get(key, (-1e6, 1e6))
-        return Spec(key, [float(v) for v in default] or [0.0], doc, lo, hi,
-                    length=LENGTHS.get(key))
-    lo, hi = RANGES.get(key, (-1e6, 1e6))
-    return Spec(key, float(default), doc, lo, hi)
-
-
-SPECS = [Spec('lockstep', False, 'watchdog on transactions instead of the clock')]
-SPECS += [_spec(k, v) for k, v in DEFAULT_PARAMS.items()]
+SPECS = [Spec('lockstep', False, 'watchdog on transactions instead of the clock', unit='-')]
+SPECS += PC_SPECS   # declared once, in x4_control/pc.py (pure): law and gains run-time
 # Input from the Fastrak's serial line instead of the pose topics (serial_input.py).
 SPECS += [
     Spec('input', 'topics', 'tracker input: pose topics or the serial line',
-         choices=('topics', 'serial'), read_only=True),
-    Spec('serial_port', '', "serial device of the tracker (input 'serial')", read_only=True),
-    Spec('serial_baud', 115200, 'baud of the serial port', 2400, 115200, read_only=True),
+         choices=('topics', 'serial'), read_only=True, unit='-'),
+    Spec('serial_port', '', "serial device of the tracker (input 'serial')", read_only=True,
+         unit='-'),
+    Spec('serial_baud', 115200, 'baud of the serial port', 2400, 115200, read_only=True,
+         unit='bit/s'),
     Spec('serial_source_position_m', [0.0, 0.0, -0.1], 'Fastrak source position, world '
          '[m] (records are relative to it)', -10.0, 10.0, length=3, read_only=True),
-    Spec('serial_hemisphere', [0.0, 0.0, 1.0], 'hemisphere the PC selects (H command)',
-         -1.0, 1.0, length=3, read_only=True),
+    Spec('serial_hemisphere', [0.0, 0.0, 1.0], 'hemisphere the PC selects (H command) [-]',
+         -100.0, 100.0, length=3, read_only=True),
 ]
 
 
@@ -93,7 +68,7 @@ class ControllerNode(Node):
 
     def __init__(self):
         super().__init__('x4_controller')
-        self.p = declare(self, SPECS)
+        self.p = declare(self, SPECS, check_rules)   # + read-only and run-time checks
         self.pc = PcProgram(_pc_params(self.p), n=1)
         PcProgram(_pc_params(self.p), n=1).on_sample(0.0, np.zeros((1, 6)), [True])  # JIT
         self.poses = {}                   # sampling instant [ns] -> pose row
@@ -102,12 +77,13 @@ class ControllerNode(Node):
         self.record_delay_ns = 0          # delivery - sampling of the last record
         self.last_fault = False
         self.last_diag_ns = None
+        self.logs = LogLimiter(self.get_logger())   # repeated faults: counted, rate-limited
+        self.clock_check = ClockCheck(self)          # real time: clock vs delivery stamps
         self.pub = create_publisher(self, Joy, 'x4/pc/channels')
         self.pub_diag = create_publisher(self, DiagnosticArray, 'x4/pc/diagnostics')
         if self.p['input'] == 'topics':
             create_subscription(self, PoseStamped, 'x4/polhemus/pose', self.on_pose)
             create_subscription(self, TimeReference, 'x4/polhemus/rx', self.on_rx)
-        self.add_on_set_parameters_callback(on_set_checker(SPECS, self._check_set))
         self.add_post_set_parameters_callback(self._apply_set)
         if not self.p['lockstep'] and self.p['input'] == 'topics':
             self.create_timer(self.p['period_s'], self.on_tick)   # simulated clock
@@ -152,16 +128,6 @@ class ControllerNode(Node):
             self.serial.close()
 
     # --- parameters ---------------------------------------------------------------------
-    def _check_set(self, param):
-        if param.name in ('lockstep', 'period_s'):
-            return f'parameter {param.name!r} can only be set at start-up'
-        trial = dict(self.p, **{param.name: param.value})
-        try:
-            PcProgram(_pc_params(trial), n=1)
-        except ValueError as e:
-            return str(e)
-        return ''
-
     def _apply_set(self, params):
         for prm in params:
             self.p[prm.name] = list(prm.value) if isinstance(prm.value, (list, tuple)) \
@@ -179,8 +145,10 @@ class ControllerNode(Node):
 
     def on_rx(self, msg):
         """Store a delivery time reference until its pose (if any) arrives."""
-        self.rxs[ns_from_stamp(msg.time_ref)] = (ns_from_stamp(msg.header.stamp),
-                                                 msg.source != 'none')
+        delivery = ns_from_stamp(msg.header.stamp)
+        if not self.p['lockstep']:      # the watchdog runs on the clock: it must agree
+            self.clock_check.check(delivery)
+        self.rxs[ns_from_stamp(msg.time_ref)] = (delivery, msg.source != 'none')
         self._process()
 
     def _process(self):
@@ -197,10 +165,10 @@ class ControllerNode(Node):
                     pose, valid = _pose6(row), True
                 else:
                     self.rejected += 1
-                    self.get_logger().error(f'rejected tracker pose {row.tolist()} at {t_ns} '
-                                            'ns: needs finite entries, |x|, |y|, |z| <= '
-                                            f'{MAX_POSITION_M:g} m and a unit quaternion; '
-                                            'DAC holds its last value')
+                    self.logs.log('rejected_pose', 'error',
+                                  f'rejected tracker pose {row.tolist()} at {t_ns} ns: needs '
+                                  f'finite entries, |x|, |y|, |z| <= {MAX_POSITION_M:g} m and '
+                                  'a unit quaternion; DAC holds its last value')
             sticks, status = self.pc.on_sample(t_ns * 1e-9, pose, np.array([valid]))
             self._publish(sticks[0], bool(status['fault'][0]), delivery)
             self._diagnostics(delivery, status)
@@ -224,17 +192,19 @@ class ControllerNode(Node):
         fault = bool(status['fault'][0])
         if fault != self.last_fault:
             if fault:
-                self.get_logger().error('tracker records stopped: safe action (attitude '
-                                        'neutral, throttle ramping down)')
+                self.logs.log('fault', 'error', f'tracker records stopped at {t_ns * 1e-9:.3f} '
+                              's: safe action (attitude neutral, throttle ramping down)')
             else:
-                self.get_logger().info('tracker records resumed: control restored')
+                self.logs.log('recovery', 'info', f'tracker records resumed at '
+                              f'{t_ns * 1e-9:.3f} s: control restored')
         if fault == self.last_fault and self.last_diag_ns is not None \
                 and t_ns - self.last_diag_ns < 10**9:
             return
         self.last_fault, self.last_diag_ns = fault, t_ns
         values = {'law': status['law'], 'fault': fault, 'age_s': f"{status['age_s'][0]:.3f}",
                   'rejected_poses': self.rejected,
-                  'throttle_volts': f"{status['throttle_volts'][0]:.4f}"}
+                  'throttle_volts': f"{status['throttle_volts'][0]:.4f}",
+                  **self.logs.values(), **self.clock_check.values()}
         d = DiagnosticStatus(level=DiagnosticStatus.ERROR if fault else DiagnosticStatus.OK,
                              name='x4_controller: pc', hardware_id='pc',
                              message='tracker timeout: safe action' if fault else 'ok',

@@ -38,50 +38,32 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import TimeReference
 
+from x4_common.ros_log import LogLimiter
 from x4_common.ros_params import declare, Spec
 from x4_common.ros_qos import subscription_qos
 from x4_common.ros_run import run
 from x4_common.ros_spool import create_publisher, create_subscription, spool_of
 from x4_common.ros_time import ns_from_s, ns_from_stamp, stamp
 from x4_common.timing import Lateness, SimToWall
-from x4_polhemus_emu.fastrak_model import (DEFAULT_PARAMS, make_model, MODELS,
-                                           STATUS_HEMISPHERE_FLIP, STATUS_NO_RECORD,
-                                           STATUS_OUTSIDE_WORKSPACE)
+from x4_polhemus_emu.fastrak_model import (check_rules, DEFAULT_PARAMS, make_model, MODELS,
+                                           SPECS as FASTRAK_SPECS, STATUS_HEMISPHERE_FLIP,
+                                           STATUS_NO_RECORD, STATUS_OUTSIDE_WORKSPACE)
 from x4_polhemus_emu.interference import HOVER_SPEED_RAD_S
 
-P = DEFAULT_PARAMS
 SPECS = [
-    Spec('lockstep', False, 'publish at sampling (delivery time in-band) instead of at delivery'),
-    Spec('model', 'fastrak', 'tracker model', choices=tuple(MODELS)),
-    Spec('seed', 0, 'noise seed (same seed, same noise)', 0, 2**31 - 1, read_only=True),
-    Spec('frame_id', 'world', 'frame of the published pose (Fastrak aligned with the world)'),
-    Spec('sample_period_s', P['sample_period_s'], 'PC request period [s]', 0.001, 1.0),
-    Spec('baud', P['baud'], 'RS-232 baud rate', 2400, 115200),
-    Spec('processing_latency_s', P['processing_latency_s'], 'tracker latency [s]', 0.0, 0.1),
-    Spec('record_bytes', P['record_bytes'], 'bytes per record', 1, 1000),
-    Spec('source_position_m', list(P['source_position_m']), 'source position, world [m]',
-         -10.0, 10.0, length=3),
-    Spec('hemisphere', list(P['hemisphere']), 'hemisphere vector (H command)', -1.0, 1.0,
-         length=3),
-    Spec('workspace_radius_m', P['workspace_radius_m'], 'usable sphere radius [m]', 0.01, 10.0),
-    Spec('max_range_m', P['max_range_m'], 'no record beyond [m]', 0.01, 10.0),
-    Spec('pos_noise_ref_m', P['pos_noise_ref_m'], 'position noise RMS at ref range [m]',
-         0.0, 1.0),
-    Spec('ang_noise_ref_rad', P['ang_noise_ref_rad'], 'angle noise RMS at ref range [rad]',
-         0.0, 1.0),
-    Spec('ref_range_m', P['ref_range_m'], 'reference range of the noise spec [m]', 0.01, 10.0),
-    Spec('pos_noise_exp', P['pos_noise_exp'], 'position noise range exponent', 0.0, 8.0),
-    Spec('ang_noise_exp', P['ang_noise_exp'], 'angle noise range exponent', 0.0, 8.0),
-    Spec('pos_noise_floor_m', P['pos_noise_floor_m'], 'position noise floor RMS [m]', 0.0, 1.0),
-    Spec('ang_noise_floor_rad', P['ang_noise_floor_rad'], 'angle noise floor RMS [rad]',
-         0.0, 1.0),
-    Spec('quantize_record', P['quantize_record'], 'apply the ASCII record resolution'),
-    Spec('stall_windows', [0.0, 0.0], 'fault injection: flat [t0, t1, ...] s, no record '
-         'for t0 <= t < t1', 0.0, 1e6),
+    Spec('lockstep', False, 'publish at sampling (delivery time in-band) instead of at delivery',
+         unit='-'),
+    Spec('model', 'fastrak', 'tracker model', choices=tuple(MODELS), unit='-'),
+    Spec('seed', 0, 'noise seed (same seed, same noise)', 0, 2**31 - 1, read_only=True,
+         unit='-'),
+    Spec('frame_id', 'world', 'frame of the published pose (Fastrak aligned with the world)',
+         unit='-'),
+] + FASTRAK_SPECS + [   # the model's rows: declared once, in fastrak_model.py (pure)
     # The Fastrak on a serial line (fastrak_device.py, fastrak_pty.py) and the motors'
     # interference (interference.py); off by default.
-    Spec('serial_link', '', "symlink to a pty carrying the Fastrak's RS-232 ('' = off)"),
-    Spec('serial_baud', 0, 'baud of the pty line (0 = baud)', 0, 115200),
+    Spec('serial_link', '', "symlink to a pty carrying the Fastrak's RS-232 ('' = off)",
+         unit='-'),
+    Spec('serial_baud', 0, 'baud of the pty line (0 = baud)', 0, 115200, unit='bit/s'),
     Spec('motor_interference_pos_m', 0.0, 'motor interference: position RMS at hover '
          'speed, 0.1 m from the motors [m]', 0.0, 0.1),
     Spec('motor_interference_ang_rad', 0.0, 'motor interference: angle RMS at hover '
@@ -107,7 +89,7 @@ class PolhemusNode(Node):
 
     def __init__(self):
         super().__init__('x4_polhemus')
-        p = declare(self, SPECS)
+        p = declare(self, SPECS, check_rules)   # all read-only: the model is built once
         self.p = p
         params = {k: p[k] for k in DEFAULT_PARAMS if k in p}
         params['stall_windows'] = [] if p['stall_windows'] == [0.0, 0.0] else p['stall_windows']
@@ -122,6 +104,7 @@ class PolhemusNode(Node):
         self.counts = {'samples': 0, 'no_record': 0, 'outside': 0, 'flips': 0}
         self.last_status = None
         self.last_diag_ns = None
+        self.logs = LogLimiter(self.get_logger())   # status flapping: rate-limited logs
         self.pub_pose = create_publisher(self, PoseStamped, 'x4/polhemus/pose')
         self.pub_rx = create_publisher(self, TimeReference, 'x4/polhemus/rx')
         self.pub_diag = create_publisher(self, DiagnosticArray, 'x4/polhemus/diagnostics')
@@ -157,14 +140,16 @@ class PolhemusNode(Node):
         quat = np.array([[q.x, q.y, q.z, q.w]])
         if not _truth_ok(pos, quat):
             self.rejected += 1
-            self.get_logger().error(f'rejected truth at {t_ns} ns: needs a finite position and '
-                                    'a finite non-zero quaternion; sample skipped')
+            self.logs.log('rejected_truth', 'error',
+                          f'rejected truth at {t_ns} ns: needs a finite position and a '
+                          'finite non-zero quaternion; sample skipped')
             return
         try:
             meas = self.model.measure(t_ns * 1e-9, pos, quat)
         except ValueError as e:       # the model's own check (e.g. a zero quaternion)
             self.rejected += 1
-            self.get_logger().error(f'rejected truth at {t_ns} ns: {e}; sample skipped')
+            self.logs.log('rejected_truth', 'error',
+                          f'rejected truth at {t_ns} ns: {e}; sample skipped')
             return
         self.next_sample_ns = (t_ns // self.period_ns + 1) * self.period_ns
         status = int(meas['status'][0])
@@ -259,15 +244,15 @@ class PolhemusNode(Node):
             text = (f'tracker status at {t_ns * 1e-9:.3f} s: {describe(status)} '
                     f'(range {range_m:.3f} m)')
             if status == 0:
-                self.get_logger().info(text)
+                self.logs.log('status_ok', 'info', text)
             else:
-                self.get_logger().warn(text)
+                self.logs.log('status_fault', 'warning', text)
         self.last_status, self.last_diag_ns = status, t_ns
         level = (DiagnosticStatus.OK if status == 0 else DiagnosticStatus.ERROR
                  if status & STATUS_NO_RECORD else DiagnosticStatus.WARN)
         values = {'status_mask': status, 'range_m': f'{range_m:.4f}',
                   'latency_s': f'{self.model.latency_s:.6f}', 'rejected_truth': self.rejected,
-                  **self.counts}
+                  **self.counts, **self.logs.values()}
         d = DiagnosticStatus(level=level, name='x4_polhemus: fastrak', message=describe(status),
                              hardware_id='polhemus_fastrak_station_1',
                              values=[KeyValue(key=k, value=str(v)) for k, v in values.items()])

@@ -34,38 +34,31 @@ import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import Imu, JointState, Joy
 
-from x4_common.ros_params import declare, on_set_checker, Spec
+from x4_common.ros_log import LogLimiter
+from x4_common.ros_params import declare, Spec
 from x4_common.ros_run import run
 from x4_common.ros_spool import create_publisher, create_subscription
 from x4_common.ros_time import ns_from_s, ns_from_stamp, stamp
-from x4_rc_bridge.onboard import DEFAULT_PARAMS as ONBOARD, Onboard
-from x4_rc_bridge.radio_model import CHANNELS, NEUTRAL_STICKS, Radio
+from x4_rc_bridge.onboard import DEFAULT_PARAMS as ONBOARD, Onboard, SPECS as ONBOARD_SPECS
+from x4_rc_bridge.radio_model import CHANNELS, NEUTRAL_STICKS, Radio, SPECS as RADIO_SPECS
 
-MODES = ('manual', 'auto')
 # Gyro rates beyond this are a corrupt sample, not a measurement (the onboard loop turned
 # 1e308 into NaN rotor speeds); the onboard loop holds the last good rate instead.
 GYRO_MAX_RAD_S = 1e3
 MAX_CATCH_UP_FRAMES = 1000    # 22 s of PPM frames at the default frame period
 ROTOR_NAMES = ['rotor_1', 'rotor_2', 'rotor_3', 'rotor_4']
-SPECS = [
-    Spec('lockstep', False, 'wait for the DAC value of every PPM frame before answering'),
-    Spec('ppm_frame_s', 0.022, 'PPM frame period [s] (Futaba 20-22.5 ms)', 0.005, 0.1),
-    Spec('pilot_sticks', [0.0, 0.0, 0.0, 0.0], 'pilot sticks before any x4/pilot/sticks '
-         'message [roll, pitch, throttle, yaw]', -1.0, 1.0, length=4),
-]
-SPECS += [Spec(f'mode_{c}', 'manual', f'{c} channel: manual (pilot) or auto (PC)',
-               choices=MODES) for c in CHANNELS]
-SPECS += [Spec(k, [float(x) for x in v] if isinstance(v, list) else float(v),
-               f'onboard parameter {k} (x4_rc_bridge/onboard.py gives unit and source)',
-               1e-9, 1e6, length=3 if isinstance(v, list) else None)
-          for k, v in ONBOARD.items()]
+# Declared once, in the pure modules: radio_model.SPECS (frame, pilot sticks, channel
+# modes: the last two settable at run time) and onboard.SPECS (read-only).
+SPECS = [Spec('lockstep', False, 'wait for the DAC value of every PPM frame before answering',
+              unit='-')] + RADIO_SPECS + ONBOARD_SPECS
 
 
-def _sticks(msg, what, log):
+def _sticks(msg, what, logs):
     a = np.asarray(msg.axes, dtype=float)
     if a.shape != (4,) or not np.all(np.isfinite(a)):
-        log.error(f'rejected {what} {list(msg.axes)}: needs 4 finite axes [roll, pitch, '
-                  'throttle, yaw]; holding the last good values')
+        logs.log('rejected_' + what.replace(' ', '_'), 'error',
+                 f'rejected {what} {list(msg.axes)}: needs 4 finite axes [roll, pitch, '
+                 'throttle, yaw]; holding the last good values')
         return None
     return a
 
@@ -88,26 +81,17 @@ class RcBridgeNode(Node):
         self.next_frame = 0                   # index of the next frame to latch
         self.imu_queue = deque()              # lockstep: imu samples awaiting a DAC value
         self.rejected = 0
+        self.logs = LogLimiter(self.get_logger())   # repeated bad input: rate-limited
         self.pub_motors = create_publisher(self, JointState, 'x4/motors')
         self.pub_frame = create_publisher(self, Joy, 'x4/rc/frame')
         self.pub_diag = create_publisher(self, DiagnosticArray, 'x4/rc/diagnostics')
         create_subscription(self, Joy, 'x4/pc/channels', self.on_pc)
         create_subscription(self, Joy, 'x4/pilot/sticks', self.on_pilot)
         create_subscription(self, Imu, 'x4/imu', self.on_imu)
-        self.add_on_set_parameters_callback(on_set_checker(SPECS, self._check_set))
-        self.add_post_set_parameters_callback(self._apply_set)
+        self.add_post_set_parameters_callback(self._apply_set)   # checks: declare()
         self.get_logger().info(f'radio ready: modes {modes}')
 
     # --- parameters ---------------------------------------------------------------------
-    @staticmethod
-    def _check_set(param):
-        if param.name.startswith('mode_') and param.name[5:] not in CHANNELS:
-            return (f'unknown channel {param.name[5:]!r}; expected one of '
-                    f"{', '.join(CHANNELS)}")
-        if param.name in ('lockstep', 'ppm_frame_s') or param.name in ONBOARD:
-            return f'parameter {param.name!r} can only be set at start-up'
-        return ''
-
     def _apply_set(self, params):
         for prm in params:
             if prm.name.startswith('mode_'):
@@ -121,7 +105,7 @@ class RcBridgeNode(Node):
     def on_pc(self, msg):
         """Take a DAC write of the PC."""
         t = ns_from_stamp(msg.header.stamp)
-        a = _sticks(msg, 'PC channels', self.get_logger())
+        a = _sticks(msg, 'PC channels', self.logs)
         if a is None:
             self.rejected += 1
             a = self.dac[-1][1]
@@ -132,7 +116,7 @@ class RcBridgeNode(Node):
 
     def on_pilot(self, msg):
         """Take the pilot's sticks."""
-        a = _sticks(msg, 'pilot sticks', self.get_logger())
+        a = _sticks(msg, 'pilot sticks', self.logs)
         if a is None:
             self.rejected += 1
             return
@@ -144,9 +128,9 @@ class RcBridgeNode(Node):
         gyro = np.array([w.x, w.y, w.z])
         if not np.all(np.abs(gyro) <= GYRO_MAX_RAD_S):              # NaN fails too
             self.rejected += 1
-            self.get_logger().error(f'rejected gyro sample {gyro.tolist()}: needs finite rates '
-                                    f'within +-{GYRO_MAX_RAD_S:g} rad/s; onboard loop holds '
-                                    'the last good ones')
+            self.logs.log('rejected_gyro', 'error',
+                          f'rejected gyro sample {gyro.tolist()}: needs finite rates within '
+                          f'+-{GYRO_MAX_RAD_S:g} rad/s; onboard loop holds the last good ones')
             gyro = np.where(np.abs(gyro) <= GYRO_MAX_RAD_S, gyro, np.nan)   # held by Onboard
         self.imu_queue.append((ns_from_stamp(msg.header.stamp), gyro))
         self._drain()
@@ -198,7 +182,7 @@ class RcBridgeNode(Node):
         values = {f'mode_{c}': 'auto' if a else 'manual' for c, a in zip(CHANNELS, auto)}
         values.update(rejected=self.rejected + self.radio.rejected,
                       onboard_rejected=int(self.onboard.rejected[0]),
-                      mixer_saturated=bool(self.onboard.saturated[0]))
+                      mixer_saturated=bool(self.onboard.saturated[0]), **self.logs.values())
         d = DiagnosticStatus(level=DiagnosticStatus.OK, name='x4_rc_bridge: radio',
                              hardware_id='futaba_72mhz_ppm', message='ok',
                              values=[KeyValue(key=k, value=str(v)) for k, v in values.items()])
