@@ -39,15 +39,16 @@ def by_topic(messages):
 
 
 def _flying(out):
-    log = out / 'logs' / 'sim.log'
-    return log.exists() and 'plant ready' in log.read_text()
+    """The plant has published a few hundred messages (its spool is growing)."""
+    spool = out / 'spool' / 'x4_sim.x4spool'
+    return spool.exists() and spool.stat().st_size > 50_000
 
 
 def kill_and_recover(out, delay_s, reference, in_flight=False):
     """
     Start a run, SIGKILL the launcher after delay_s, check the clean-up and the bag.
 
-    in_flight: delay_s counts from the moment the plant is ready (the run is flying).
+    in_flight: delay_s counts from the moment the run is flying.
     """
     p = subprocess.Popen([sys.executable, '-m', 'x4_tools.run', str(SCENARIO), '--out',
                           str(out), '--quiet', '--no-plot', '--duration', str(DURATION_S)],

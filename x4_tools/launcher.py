@@ -43,19 +43,9 @@ EXECUTABLES = {   # node key -> (package, executable, ROS node name)
 }
 # This process does not join the DDS graph: it follows the run through the spools (the
 # plant's /clock records for progress and the end, their sizes for quiescence), so it
-# adds no participant and no subscriber.  In lockstep it runs under SCHED_IDLE and never
-# delays the graph.  The tracker and the PC do not get this: the radio may need a PC
-# command 13 ms of simulated time after the truth sample it comes from, i.e. within
-# about one onboard period, so they are on the critical path once per sample
-# (measured: SCHED_IDLE for them halved the speed).
-
-
-def _background():
-    """Lower the calling process to SCHED_IDLE (Linux); nice 10 elsewhere."""
-    try:
-        os.sched_setscheduler(0, os.SCHED_IDLE, os.sched_param(0))
-    except (AttributeError, OSError):
-        os.nice(10)
+# adds no participant and no subscriber; polling a file every 50 ms costs nothing, so it
+# keeps its normal priority (under SCHED_IDLE, two busy loops starved it, and with it
+# the merge at the end).
 
 
 # Start (both modes): the plant waits for these subscriber counts (its peers; in real time
@@ -206,8 +196,6 @@ class Run:
                 self._start(key, files[key])
             self._wait_nodes(['polhemus', 'controller', 'rc_bridge'])
             self._start('sim', files['sim'])
-            if self.sc['mode'] == 'lockstep':
-                _background()           # progress only: never delay the graph
             summary = self._monitor(t_wall0)
         finally:
             self.stop()
