@@ -131,20 +131,27 @@ class PolhemusNode(Node):
                                f'latency {self.model.latency_s * 1e3:.2f} ms')
 
     def on_truth(self, msg):
-        """Sample the truth at the tracker's sampling instants."""
+        """Sample the truth at the tracker's sampling instants (bad truth: see _truth_ok)."""
         t_ns = ns_from_stamp(msg.header.stamp)
         if t_ns < self.next_sample_ns:
             return
         pp, q = msg.pose.pose.position, msg.pose.pose.orientation
         pos = np.array([[pp.x, pp.y, pp.z]])
         quat = np.array([[q.x, q.y, q.z, q.w]])
-        if not (np.all(np.isfinite(pos)) and np.all(np.isfinite(quat))):
+        if not _truth_ok(pos, quat):
             self.rejected += 1
             self.logs.log('rejected_truth', 'error',
-                          f'rejected non-finite truth at {t_ns} ns; sample skipped')
+                          f'rejected truth at {t_ns} ns: needs a finite position and a '
+                          'finite non-zero quaternion; sample skipped')
+            return
+        try:
+            meas = self.model.measure(t_ns * 1e-9, pos, quat)
+        except ValueError as e:       # the model's own check (e.g. a zero quaternion)
+            self.rejected += 1
+            self.logs.log('rejected_truth', 'error',
+                          f'rejected truth at {t_ns} ns: {e}; sample skipped')
             return
         self.next_sample_ns = (t_ns // self.period_ns + 1) * self.period_ns
-        meas = self.model.measure(t_ns * 1e-9, pos, quat)
         status = int(meas['status'][0])
         self._count(status)
         delivery = t_ns + self.latency_ns
@@ -252,6 +259,16 @@ class PolhemusNode(Node):
         arr = DiagnosticArray(status=[d])
         arr.header.stamp = stamp(t_ns)
         self.pub_diag.publish(arr)
+
+
+QUAT_NORM_MIN = 1e-9   # fastrak_model refuses (ValueError) quaternions with a smaller norm
+
+
+def _truth_ok(pos, quat):
+    """Return True for a finite position and a finite quaternion the model can normalize."""
+    with np.errstate(over='ignore', invalid='ignore', under='ignore'):
+        norm = np.sqrt(np.sum(quat * quat))          # inf for 1e200 entries: rejected
+    return bool(np.all(np.isfinite(pos)) and np.isfinite(norm) and norm > QUAT_NORM_MIN)
 
 
 def main(args=None):

@@ -1,0 +1,89 @@
+# Copyright 2026 X4 testbed emulator contributors. Apache-2.0.
+"""Hypothesis settings of the fuzz tests (tests/test_fuzz_*.py): CI size and stress size.
+
+Two profiles, picked by the environment variable X4_FUZZ_PROFILE:
+
+* ``ci`` (default): a few dozen to a few hundred examples per target, derandomized
+  (the seed is derived from the test itself), no example database: every CI run tries
+  the same inputs and the whole set takes seconds.
+* ``stress``: X4_FUZZ_CASES cases in total (default 1e6), shared among the targets by
+  the weights of TARGETS, random seed (pass ``--hypothesis-seed`` to replay one run).
+  ``python scripts/fuzz_stress.py --cases 1000000`` runs it.
+
+Each fuzz test is decorated with ``@fuzz('<target>')``, which sets its max_examples
+from its row of TARGETS and the active profile; ``no_hang`` turns a hang into a
+failure.
+"""
+import contextlib
+import os
+import signal
+
+from hypothesis import HealthCheck, settings
+
+PROFILE_ENV = 'X4_FUZZ_PROFILE'
+CASES_ENV = 'X4_FUZZ_CASES'
+
+# target: (examples in the ci profile, weight in the stress total).  Reading a bag file
+# costs ~1000 times a YAML tree or a record, so it gets a small share of the stress run.
+TARGETS = {
+    'scenario_validate': (200, 25.0),
+    'scenario_round_trip': (100, 10.0),
+    'scenario_load': (100, 10.0),
+    'record_round_trip': (200, 10.0),
+    'record_si': (100, 5.0),
+    'record_decode': (300, 20.0),
+    'record_encode': (200, 5.0),
+    'bag_corrupt': (24, 0.05),
+    'bag_recover': (16, 0.05),
+    'node_sim': (60, 3.75),
+    'node_polhemus': (60, 3.75),
+    'node_controller': (60, 3.75),
+    'node_rc_bridge': (60, 3.75),
+}
+
+_COMMON = {'deadline': None, 'database': None, 'print_blob': True,
+           'suppress_health_check': [HealthCheck.too_slow, HealthCheck.data_too_large,
+                                     HealthCheck.function_scoped_fixture]}
+settings.register_profile('ci', derandomize=True, **_COMMON)
+settings.register_profile('stress', derandomize=False, **_COMMON)
+PROFILE = os.environ.get(PROFILE_ENV, 'ci')
+settings.load_profile(PROFILE)
+
+
+def stress_examples(target, cases=None):
+    """Return the examples of ``target`` in a stress run of ``cases`` cases in total.
+
+    The shares follow the TARGETS weights, rounded so that they add up to ``cases``.
+    """
+    cases = int(float(os.environ.get(CASES_ENV, 1e6))) if cases is None else int(cases)
+    total = sum(w for _, w in TARGETS.values())
+    exact = {k: cases * w / total for k, (_, w) in TARGETS.items()}
+    share = {k: int(v) for k, v in exact.items()}
+    for k in sorted(exact, key=lambda k: share[k] - exact[k])[:cases - sum(share.values())]:
+        share[k] += 1
+    return max(1, share[target])
+
+
+def fuzz(target):
+    """Settings decorator of one fuzz test: its example count in the active profile."""
+    ci, _ = TARGETS[target]
+    n = stress_examples(target) if PROFILE == 'stress' else ci
+    return settings(max_examples=n)
+
+
+class Hang(AssertionError):
+    """A fuzz case ran longer than its time limit."""
+
+
+@contextlib.contextmanager
+def no_hang(seconds, what='case'):
+    """Fail with Hang if the block runs longer than ``seconds`` (SIGALRM, main thread)."""
+    def on_alarm(signum, frame):
+        raise Hang(f'{what} still running after {seconds} s')
+    old = signal.signal(signal.SIGALRM, on_alarm)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
