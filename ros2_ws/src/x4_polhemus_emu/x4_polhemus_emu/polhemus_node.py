@@ -72,6 +72,9 @@ SPECS = [
     Spec('motor_ref_speed_rad_s', HOVER_SPEED_RAD_S, 'rotor speed of the interference RMS '
          '[rad/s]', 1.0, 1e4),
 ]
+# Real time: the executor's timers fire up to ~1 ms late on 2 busy cores (measured p99);
+# the delivery timer fires this much early and the last stretch is a plain sleep.
+TIMER_LEAD_NS = 1_000_000
 STATUS_TEXT = {0: 'ok', STATUS_OUTSIDE_WORKSPACE: 'outside the 90 cm workspace',
                STATUS_HEMISPHERE_FLIP: 'hemisphere flip (position signs inverted)',
                STATUS_NO_RECORD: 'no record'}
@@ -197,13 +200,18 @@ class PolhemusNode(Node):
         if self.timer is not None or not self.pending or not (
                 self.sim_to_wall.ready or not self.get_parameter('use_sim_time').value):
             return
-        due = self._wall_of(self.pending[0][0])
+        due = self._wall_of(self.pending[0][0]) - TIMER_LEAD_NS
         self.timer = self.create_timer(max(0.0, (due - time.monotonic_ns()) * 1e-9),
                                        self._flush, clock=self.steady)
 
     def _flush(self):
+        """Timer (TIMER_LEAD_NS early): sleep to the due instant, send what is due."""
         self.destroy_timer(self.timer)
         self.timer = None
+        if self.pending:
+            wait = self._wall_of(self.pending[0][0]) - time.monotonic_ns()
+            if 0 < wait <= TIMER_LEAD_NS:
+                time.sleep(wait * 1e-9)
         now = time.monotonic_ns()
         while self.pending and self._wall_of(self.pending[0][0]) <= now:
             delivery, pose, rx = self.pending.popleft()

@@ -207,6 +207,7 @@ class SimNode(Node):
         """Real time: report how late the wall ticks were (log and the run's spool)."""
         if self.p['lockstep'] or not hasattr(self, 'ticks'):
             return
+        self.ticks.rebase()              # the first tick is no better an epoch than any
         s = self.ticks.summary()
         spool = spool_of(self)
         if spool is not None:
