@@ -1,5 +1,6 @@
 # Copyright 2026 X4 testbed emulator contributors. Apache-2.0.
 """Helpers of the graph tests: isolated environments, process clean-up, waiting."""
+import contextlib
 import itertools
 import os
 from pathlib import Path
@@ -45,3 +46,29 @@ def finish(p, timeout=240):
     """Wait for a launcher child; return (exit code, its output)."""
     out, _ = p.communicate(timeout=timeout)
     return p.returncode, out
+
+
+@contextlib.contextmanager
+def ros_domain(domain):
+    """rclpy initialised in this process on ``domain``, loopback discovery; restored after."""
+    keys = ('ROS_DOMAIN_ID', 'ROS_AUTOMATIC_DISCOVERY_RANGE')
+    old = {k: os.environ.get(k) for k in keys}
+    os.environ.update(ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
+    import rclpy
+    rclpy.init()
+    try:
+        yield rclpy
+    finally:
+        rclpy.shutdown()
+        for k, v in old.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+
+
+def probe_node(rclpy, name, procs):
+    """A node for the test's own publishers/subscriptions; ``procs`` lists started processes."""
+    node = rclpy.create_node(name)
+    node.procs = procs
+    return node

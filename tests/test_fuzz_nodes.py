@@ -12,10 +12,9 @@ where the node has state beyond the held value, with a twin node or model that o
 ever saw the good messages.
 """
 import math
-import os
 
 from fuzz_profiles import fuzz
-from graph_helpers import DOMAINS
+from graph_helpers import DOMAINS, ros_domain
 from hypothesis import example, given, strategies as st
 import numpy as np
 import pytest
@@ -56,21 +55,11 @@ class Pub:
 @pytest.fixture(scope='module')
 def ros():
     """rclpy initialised on a domain of this module, loopback discovery only."""
-    old = {k: os.environ.get(k) for k in ('ROS_DOMAIN_ID', 'ROS_AUTOMATIC_DISCOVERY_RANGE')}
-    os.environ.update(ROS_DOMAIN_ID=str(next(DOMAINS)),
-                      ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
-    import rclpy
-    rclpy.init()
-    made = []
-    yield made
-    for node in made:
-        node.destroy_node()
-    rclpy.shutdown()
-    for k, v in old.items():
-        if v is None:
-            os.environ.pop(k, None)
-        else:
-            os.environ[k] = v
+    with ros_domain(next(DOMAINS)):
+        made = []
+        yield made
+        for node in made:
+            node.destroy_node()
 
 
 def _make(ros, cls, pubs):

@@ -5,7 +5,7 @@ import signal
 import subprocess
 import time
 
-from graph_helpers import graph_env, INSTALL, stop_group
+from graph_helpers import graph_env, INSTALL, probe_node, ros_domain, stop_group
 import pytest
 
 pytestmark = pytest.mark.graph
@@ -19,22 +19,12 @@ def _exe(pkg, exe):
 @pytest.fixture(scope='module')
 def ros():
     """rclpy on the module's own domain; yields a node; stops started processes."""
-    old = {k: os.environ.get(k) for k in ('ROS_DOMAIN_ID', 'ROS_AUTOMATIC_DISCOVERY_RANGE')}
-    os.environ.update(ROS_DOMAIN_ID=str(DOMAIN), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
-    import rclpy
-    rclpy.init()
-    node = rclpy.create_node('x4_test_probe')
-    node.procs = []
-    yield node
-    for p in node.procs:
-        stop_group(p, timeout=5.0)
-    node.destroy_node()
-    rclpy.shutdown()
-    for k, v in old.items():
-        if v is None:
-            os.environ.pop(k, None)
-        else:
-            os.environ[k] = v
+    with ros_domain(DOMAIN) as rclpy:
+        node = probe_node(rclpy, 'x4_test_probe', [])
+        yield node
+        for p in node.procs:
+            stop_group(p, timeout=5.0)
+        node.destroy_node()
 
 
 def _start(ros, pkg, exe, *ros_args):

@@ -8,7 +8,6 @@ modules (<pkg>/<pkg>/*.py; not setup.py, not test/), leaving out the standard li
 (sys.stdlib_module_names), relative imports and the package itself.
 """
 import ast
-from pathlib import Path
 import sys
 import xml.etree.ElementTree as ET
 

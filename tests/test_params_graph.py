@@ -10,7 +10,7 @@ read-only; one of a run-time parameter is accepted and takes effect.
 """
 import time
 
-from graph_helpers import DOMAINS, graph_env, INSTALL, stop_group
+from graph_helpers import DOMAINS, graph_env, INSTALL, probe_node, ros_domain, stop_group
 import pytest
 from test_params import bad_values, NODE_MODULES
 
@@ -27,39 +27,33 @@ NODES = {'sim': ('x4_sim', 'sim_node', 'x4_sim', ['-p', 'lockstep:=true', '-p',
 @pytest.fixture(scope='module')
 def graph():
     """Start the four nodes on the module's own domain and an rclpy probe node; all stopped."""
-    import os
+    with ros_domain(DOMAIN) as rclpy:
+        procs = {}
+        node = probe_node(rclpy, 'x4_param_probe', procs)
+        try:
+            _start_graph(node, procs)
+            yield node
+        finally:
+            for p in procs.values():
+                stop_group(p, timeout=5.0)
+            node.destroy_node()
+
+
+def _start_graph(node, procs):
+    """Start the four nodes; return once every node's SetParameters service is up."""
     import subprocess
-    old = {k: os.environ.get(k) for k in ('ROS_DOMAIN_ID', 'ROS_AUTOMATIC_DISCOVERY_RANGE')}
-    os.environ.update(ROS_DOMAIN_ID=str(DOMAIN), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
-    import rclpy
-    rclpy.init()
-    node = rclpy.create_node('x4_param_probe')
-    procs = {}
-    try:
-        for key, (pkg, exe, _, args) in NODES.items():
-            procs[key] = subprocess.Popen(
-                [str(INSTALL / pkg / 'lib' / pkg / exe), '--ros-args', '-p',
-                 f'use_sim_time:={"false" if key == "sim" else "true"}', *args],
-                env=graph_env(DOMAIN), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                text=True, process_group=0)
-        node.procs = procs
-        node.set_clients = {}
-        from rcl_interfaces.srv import SetParameters
-        for key, (_, _, name, _) in NODES.items():
-            cli = node.create_client(SetParameters, f'/{name}/set_parameters')
-            assert cli.wait_for_service(timeout_sec=60), f'{name} never came up'
-            node.set_clients[key] = cli
-        yield node
-    finally:
-        for p in procs.values():
-            stop_group(p, timeout=5.0)
-        node.destroy_node()
-        rclpy.shutdown()
-        for k, v in old.items():
-            if v is None:
-                os.environ.pop(k, None)
-            else:
-                os.environ[k] = v
+    from rcl_interfaces.srv import SetParameters
+    for key, (pkg, exe, _, args) in NODES.items():
+        procs[key] = subprocess.Popen(
+            [str(INSTALL / pkg / 'lib' / pkg / exe), '--ros-args', '-p',
+             f'use_sim_time:={"false" if key == "sim" else "true"}', *args],
+            env=graph_env(DOMAIN), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+            text=True, process_group=0)
+    node.set_clients = {}
+    for key, (_, _, name, _) in NODES.items():
+        cli = node.create_client(SetParameters, f'/{name}/set_parameters')
+        assert cli.wait_for_service(timeout_sec=60), f'{name} never came up'
+        node.set_clients[key] = cli
 
 
 def _spin_until(node, cond, timeout=30.0):

@@ -6,7 +6,7 @@ import signal
 import subprocess
 import time
 
-from graph_helpers import DOMAINS, graph_env, INSTALL, stop_group
+from graph_helpers import DOMAINS, graph_env, INSTALL, probe_node, ros_domain, stop_group
 import numpy as np
 import pytest
 
@@ -18,25 +18,15 @@ EXE = str(INSTALL / 'x4_polhemus_emu' / 'lib' / 'x4_polhemus_emu' / 'polhemus_no
 @pytest.fixture(scope='module')
 def ros():
     """rclpy on the module's own domain, a truth publisher; stops started processes."""
-    old = {k: os.environ.get(k) for k in ('ROS_DOMAIN_ID', 'ROS_AUTOMATIC_DISCOVERY_RANGE')}
-    os.environ.update(ROS_DOMAIN_ID=str(DOMAIN), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
-    import rclpy
     from nav_msgs.msg import Odometry
     from x4_common.ros_qos import GRAPH_QOS
-    rclpy.init()
-    node = rclpy.create_node('x4_serial_probe')
-    node.procs = []
-    node.truth = node.create_publisher(Odometry, '/x4/truth/odom', GRAPH_QOS)
-    yield node
-    for p in node.procs:
-        stop_group(p, timeout=5.0)
-    node.destroy_node()
-    rclpy.shutdown()
-    for k, v in old.items():
-        if v is None:
-            os.environ.pop(k, None)
-        else:
-            os.environ[k] = v
+    with ros_domain(DOMAIN) as rclpy:
+        node = probe_node(rclpy, 'x4_serial_probe', [])
+        node.truth = node.create_publisher(Odometry, '/x4/truth/odom', GRAPH_QOS)
+        yield node
+        for p in node.procs:
+            stop_group(p, timeout=5.0)
+        node.destroy_node()
 
 
 def _start(ros, *params):

@@ -49,6 +49,11 @@ def die_with_launcher():
 
 
 def _term_as_interrupt(*_):
+    """SIGTERM: orphaned (the launcher died), close the spools and exit now; else Ctrl-C."""
+    parent = os.environ.get(PARENT_ENV)
+    if parent and str(os.getppid()) != parent:
+        ros_spool.close_all()
+        os._exit(143)
     raise KeyboardInterrupt
 
 
