@@ -16,4 +16,3 @@ x4_sim:
     lockstep_wait_topics:
     - /x4/imu:1
     - /x4/truth/odom:1
-    - /clock:1
