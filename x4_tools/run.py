@@ -77,10 +77,7 @@ def main(argv=None):
     except Interrupted as e:
         print(f'{e}: stopped during start-up; the bag is written', file=sys.stderr)
         return 130
-    except RunError as e:
-        print(f'error: {e}', file=sys.stderr)
-        return 1
-    except OSError as e:
+    except (RunError, OSError) as e:      # a node died at start-up; a full disk, say
         print(f'error: {e}', file=sys.stderr)
         return 1
     summary['scenario'] = sc['name']
