@@ -72,3 +72,19 @@ def probe_node(rclpy, name, procs):
     node = rclpy.create_node(name)
     node.procs = procs
     return node
+
+
+def publish_record(pub_pose, pub_rx, t_ns, z=0.2, delay_ns=8_000_000):
+    """One tracker transaction as the PC sees it: a pose sampled at t_ns (a vehicle resting
+    at (0, 0, z)) and its delivery time reference, delay_ns later."""
+    from geometry_msgs.msg import PoseStamped
+    from sensor_msgs.msg import TimeReference
+    from x4_common.ros_time import stamp
+    pose = PoseStamped()
+    pose.header.stamp = stamp(t_ns)
+    pose.pose.position.z = z
+    pose.pose.orientation.w = 1.0
+    pub_pose.publish(pose)
+    rx = TimeReference(source='fastrak', time_ref=stamp(t_ns))
+    rx.header.stamp = stamp(t_ns + delay_ns)
+    pub_rx.publish(rx)

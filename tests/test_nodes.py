@@ -5,7 +5,8 @@ import signal
 import subprocess
 import time
 
-from graph_helpers import graph_env, INSTALL, probe_node, ros_domain, stop_group
+from graph_helpers import (graph_env, INSTALL, probe_node, publish_record, ros_domain,
+                           stop_group)
 import pytest
 
 pytestmark = pytest.mark.graph
@@ -164,7 +165,6 @@ def test_wall_clock_controller_says_use_sim_time_once(ros):
     from geometry_msgs.msg import PoseStamped
     from sensor_msgs.msg import TimeReference
     from x4_common.ros_qos import GRAPH_QOS, subscription_qos
-    from x4_common.ros_time import stamp
     diags = []
     sub = ros.create_subscription(DiagnosticArray, '/x4/pc/diagnostics', diags.append,
                                   subscription_qos('/x4/pc/diagnostics'))
@@ -175,15 +175,7 @@ def test_wall_clock_controller_says_use_sim_time_once(ros):
     t0 = time.monotonic()
     k = 0
     while time.monotonic() - t0 < 4.0:               # 17 ms transactions, in real time
-        t = 1_000_000_000 + k * 17_000_000
-        pose = PoseStamped()
-        pose.header.stamp = stamp(t)
-        pose.pose.position.z = 0.2
-        pose.pose.orientation.w = 1.0
-        pub_pose.publish(pose)
-        rx = TimeReference(source='fastrak', time_ref=stamp(t))
-        rx.header.stamp = stamp(t + 8_000_000)
-        pub_rx.publish(rx)
+        publish_record(pub_pose, pub_rx, 1_000_000_000 + k * 17_000_000)
         k += 1
         rclpy_spin_for(ros, 0.017)
     values = {kv.key: kv.value for kv in diags[-1].status[0].values} if diags else {}

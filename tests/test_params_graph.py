@@ -10,7 +10,8 @@ read-only; one of a run-time parameter is accepted and takes effect.
 """
 import time
 
-from graph_helpers import DOMAINS, graph_env, INSTALL, probe_node, ros_domain, stop_group
+from graph_helpers import (DOMAINS, graph_env, INSTALL, probe_node, publish_record,
+                           ros_domain, stop_group)
 import pytest
 from test_params import bad_values, NODE_MODULES
 
@@ -124,7 +125,6 @@ def test_controller_setpoint_takes_effect(graph):
     from geometry_msgs.msg import PoseStamped
     from sensor_msgs.msg import Joy, TimeReference
     from x4_common.ros_qos import GRAPH_QOS
-    from x4_common.ros_time import stamp
     out = []
     sub = graph.create_subscription(Joy, '/x4/pc/channels', out.append, GRAPH_QOS)
     pub_pose = graph.create_publisher(PoseStamped, '/x4/polhemus/pose', GRAPH_QOS)
@@ -136,16 +136,8 @@ def test_controller_setpoint_takes_effect(graph):
         """N transactions of a vehicle resting at (0, 0, 0.2); return the last throttle."""
         start = len(out)
         for _ in range(n):
-            t = k[0] * 17_000_000
+            publish_record(pub_pose, pub_rx, k[0] * 17_000_000)
             k[0] += 1
-            pose = PoseStamped()
-            pose.header.stamp = stamp(t)
-            pose.pose.position.z = 0.2
-            pose.pose.orientation.w = 1.0
-            pub_pose.publish(pose)
-            rx = TimeReference(source='fastrak', time_ref=stamp(t))
-            rx.header.stamp = stamp(t + 8_000_000)
-            pub_rx.publish(rx)
         assert _spin_until(graph, lambda: len(out) >= start + n), (len(out), start, n)
         return out[-1].axes[2]
     before = feed(10)
