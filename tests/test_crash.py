@@ -65,7 +65,9 @@ def kill_and_recover(out, delay_s, reference, in_flight=False):
         while run_pids(str(out)) and time.monotonic() - t0 < 2.0:
             time.sleep(0.05)
         left = run_pids(str(out))
-        assert not left, f'after {delay_s:.2f} s: processes left 2 s after the kill: {left}'
+        ps = subprocess.run(['ps', '-o', 'pid,ppid,stat,etime,args', '-p', ','.join(map(
+            str, left))], capture_output=True, text=True).stdout if left else ''
+        assert not left, f'after {delay_s:.2f} s: processes left 2 s after the kill:\n{ps}'
     finally:
         kill_tree(str(out))
     if not list((out / 'spool').glob('*.x4spool')) if (out / 'spool').is_dir() else True:

@@ -57,13 +57,27 @@ def _term_as_interrupt(*_):
     raise KeyboardInterrupt
 
 
-def _exit_if_orphaned():
+def _exit_if_orphaned(code=143):
     """Launcher gone: exit now (spools are closed), skipping rclpy and Python teardown."""
     parent = os.environ.get(PARENT_ENV)
     if parent and str(os.getppid()) != parent:
         sys.stdout.flush()
         sys.stderr.flush()
-        os._exit(143)
+        os._exit(code)
+
+
+def _exit_if_launched():
+    """
+    Under the launcher: exit now that the spools are closed (exit code 0).
+
+    rclpy's and Python's teardown take a second or two; the launcher waits for its
+    nodes, and a launcher killed meanwhile must not find them still there 2 s later
+    (its SIGTERM would land in a teardown that no longer runs Python handlers).
+    """
+    if os.environ.get(PARENT_ENV):
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(0)
 
 
 def run(node_factory, args=None):
@@ -112,10 +126,12 @@ def run(node_factory, args=None):
         if profile_dir:
             profiler.disable()
             profiler.dump_stats(os.path.join(profile_dir, node.get_name() + '.prof'))
-        close = getattr(node, 'close', None)
-        if close is not None:
-            close()
-        ros_spool.close_all()
-        _exit_if_orphaned()
+        try:
+            close = getattr(node, 'close', None)
+            if close is not None:
+                close()
+        finally:
+            ros_spool.close_all()
+            _exit_if_launched()
         node.destroy_node()
         rclpy.try_shutdown()
