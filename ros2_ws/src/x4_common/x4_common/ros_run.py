@@ -44,26 +44,35 @@ def die_with_launcher():
         ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, int(signal.SIGTERM), 0, 0, 0)
     except (OSError, AttributeError):  # pragma: no cover - not Linux
         pass
-    if str(os.getppid()) != parent:
+    if _orphaned():
         sys.exit(143)
+
+
+def _orphaned():
+    """Tell whether the launcher that started this node is gone."""
+    parent = os.environ.get(PARENT_ENV)
+    return bool(parent) and str(os.getppid()) != parent
+
+
+def _exit_now(code):
+    """Exit at once (the spools are closed), skipping rclpy and Python teardown."""
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
 
 
 def _term_as_interrupt(*_):
     """SIGTERM: orphaned (the launcher died), close the spools and exit now; else Ctrl-C."""
-    parent = os.environ.get(PARENT_ENV)
-    if parent and str(os.getppid()) != parent:
+    if _orphaned():
         ros_spool.close_all()
-        os._exit(143)
+        _exit_now(143)
     raise KeyboardInterrupt
 
 
-def _exit_if_orphaned(code=143):
-    """Launcher gone: exit now (spools are closed), skipping rclpy and Python teardown."""
-    parent = os.environ.get(PARENT_ENV)
-    if parent and str(os.getppid()) != parent:
-        sys.stdout.flush()
-        sys.stderr.flush()
-        os._exit(code)
+def _exit_if_orphaned():
+    """Launcher gone: exit now with 143."""
+    if _orphaned():
+        _exit_now(143)
 
 
 def _exit_if_launched():
@@ -75,9 +84,7 @@ def _exit_if_launched():
     (its SIGTERM would land in a teardown that no longer runs Python handlers).
     """
     if os.environ.get(PARENT_ENV):
-        sys.stdout.flush()
-        sys.stderr.flush()
-        os._exit(0)
+        _exit_now(0)
 
 
 def run(node_factory, args=None):

@@ -92,7 +92,7 @@ class SpoolWriter:
         return {'published': dict(self.published), 'received': dict(self.received),
                 'stats': dict(self.stats)}
 
-    def flush(self, status=True):
+    def flush(self):
         """
         Hand what is buffered to the OS, plus a STATUS record with the counts.
 
@@ -103,18 +103,17 @@ class SpoolWriter:
         if self.closed or not self.dirty:
             return
         self.dirty = False
-        if status:
-            counts = json.dumps(self.counts())
-            self.f.write(_record(STATUS, 0, counts.encode()))
-            now = time.monotonic()
-            if now - self.status_t >= STATUS_FILE_S:
-                self.status_t = now
-                if self.status_f is None:
-                    self.status_f = open(self.path + '.status.json', 'w')
-                self.status_f.seek(0)
-                self.status_f.write(counts)
-                self.status_f.truncate()
-                self.status_f.flush()
+        counts = json.dumps(self.counts())
+        self.f.write(_record(STATUS, 0, counts.encode()))
+        now = time.monotonic()
+        if now - self.status_t >= STATUS_FILE_S:
+            self.status_t = now
+            if self.status_f is None:
+                self.status_f = open(self.path + '.status.json', 'w')
+            self.status_f.seek(0)
+            self.status_f.write(counts)
+            self.status_f.truncate()
+            self.status_f.flush()
         self.f.flush()
 
     def close(self):
