@@ -33,6 +33,8 @@ TARGETS = {
     'record_si': (100, 5.0),
     'record_decode': (300, 20.0),
     'record_encode': (200, 5.0),
+    'cdr_round_trip': (100, 5.0),
+    'cdr_decode': (300, 10.0),
     'bag_corrupt': (24, 0.05),
     'bag_recover': (16, 0.05),
     'node_sim': (60, 3.75),

@@ -43,12 +43,16 @@ class Log:
 
 
 class Pub:
-    """Stand-in for a publisher: records the messages."""
+    """Stand-in for a publisher: records the messages (CDR bytes read back as messages)."""
 
-    def __init__(self):
+    def __init__(self, msg_type=None):
         self.msgs = []
+        self.msg_type = msg_type
 
     def publish(self, m):
+        if isinstance(m, bytes):
+            from rclpy.serialization import deserialize_message
+            m = deserialize_message(m, self.msg_type)
         self.msgs.append(m)
 
 
@@ -74,7 +78,7 @@ def _make(ros, cls, pubs):
             return True
         limiter.log = seen
     for name in pubs:
-        setattr(node, name, Pub())
+        setattr(node, name, Pub(getattr(node, name).msg_type))
     if hasattr(node, '_try_start'):    # the plant: start real time now (no peers awaited)
         node._try_start()
     return node

@@ -16,9 +16,19 @@ your own PC program") are recorded by their consumer instead: for the topics lis
 subscription made with ``create_subscription`` takes the raw CDR bytes, appends them to
 the spool as they are taken (``SpoolWriter.write_taken``) and hands the deserialized
 message to the callback.
+
+Fast paths (docs/ARCHITECTURE.md "What a lockstep second costs"): ``publish`` also takes
+the CDR bytes themselves (x4_common/cdr.py encoders, as rclpy's own publisher does), and
+``create_subscription(..., fast=(decode, fast_callback))`` takes raw bytes, reads the few
+fields the node uses with a cdr.py decoder and calls ``fast_callback(*fields)``; bytes
+the decoder cannot read exactly (another encoding, a foreign serializer's padding) go
+through rclpy's deserialization to the ordinary ``callback``, and bytes nobody can read
+are dropped with a rate-limited error.
 """
 import os
 from pathlib import Path
+import struct
+import time
 
 from rclpy.serialization import deserialize_message, serialize_message
 
@@ -27,6 +37,7 @@ from x4_common.spool import SpoolWriter, SUFFIX, TAKEN_ENV
 
 SPOOL_ENV = 'X4_SPOOL_DIR'
 _SPOOLS = {}        # node name -> SpoolWriter
+UNREADABLE_LOG_S = 5.0   # at most one 'dropped an unreadable message' log per topic [s]
 
 
 def type_name(msg_type):
@@ -56,8 +67,8 @@ class SpoolingPublisher:
         self.tid = spool.topic_id(self.topic, type_name(msg_type))
 
     def publish(self, msg):
-        """Serialize once; spool and publish the same bytes."""
-        data = serialize_message(msg)
+        """Serialize once (or take CDR bytes as they are); spool and publish the same bytes."""
+        data = msg if isinstance(msg, bytes) else serialize_message(msg)
         self.spool.write(self.tid, self.topic, data)
         self.pub.publish(data)
 
@@ -82,38 +93,78 @@ def create_publisher(node, msg_type, topic, qos=None):
     return pub if spool is None else SpoolingPublisher(pub, spool, msg_type)
 
 
-def create_subscription(node, msg_type, topic, callback, qos=None):
+def create_subscription(node, msg_type, topic, callback, qos=None, fast=None):
     """
     node.create_subscription with the topic's QoS, counting what it takes when spooling.
 
     The QoS (ros_qos.subscription_qos) depends on the node's ``lockstep`` parameter.
+    ``fast=(decode, fast_callback)``: a raw subscription read by a cdr.py decoder (module
+    docstring); ``callback`` then only sees messages the decoder could not read.
     """
     if qos is None:
         qos = subscription_qos(_resolved(node, topic), _lockstep(node))
     spool = spool_of(node)
-    if spool is None:
-        return node.create_subscription(msg_type, topic, callback, qos)
     resolved = _resolved(node, topic)
-    if resolved in os.environ.get(TAKEN_ENV, '').split(','):
-        return _recording_subscription(node, spool, msg_type, resolved, callback, qos)
-    sub = None
+    if spool is not None and resolved in os.environ.get(TAKEN_ENV, '').split(','):
+        return _recording_subscription(node, spool, msg_type, resolved, callback, qos, fast)
+    if fast is None and spool is None:
+        return node.create_subscription(msg_type, topic, callback, qos)
+    if fast is None:
+        sub = None
 
-    def counted(msg):
-        spool.count_received(sub.topic_name)
-        callback(msg)
-    sub = node.create_subscription(msg_type, topic, counted, qos)
-    spool.received.setdefault(sub.topic_name, 0)
-    return sub
+        def counted(msg):
+            spool.count_received(sub.topic_name)
+            callback(msg)
+        sub = node.create_subscription(msg_type, topic, counted, qos)
+        spool.received.setdefault(sub.topic_name, 0)
+        return sub
+    take = _taker(node, msg_type, resolved, callback, fast)
+    if spool is not None:
+        spool.received.setdefault(resolved, 0)
+        plain = take
+
+        def take(data):
+            spool.count_received(resolved)
+            plain(data)
+    return node.create_subscription(msg_type, topic, take, qos, raw=True)
 
 
-def _recording_subscription(node, spool, msg_type, topic, callback, qos):
+def _taker(node, msg_type, topic, callback, fast):
+    """Return the raw callback: fast decode, else rclpy deserialization, else drop (logged)."""
+    if fast is None:
+        return lambda data: callback(deserialize_message(data, msg_type))
+    decode, fast_callback = fast
+    dropped = [0, -UNREADABLE_LOG_S]        # count, monotonic time of the last log
+
+    def take(data):
+        try:
+            fields = decode(data)
+        except (ValueError, struct.error, UnicodeDecodeError):
+            try:
+                msg = deserialize_message(data, msg_type)
+            except Exception as e:      # noqa: B902 - rclpy raises several kinds
+                dropped[0] += 1
+                if time.monotonic() - dropped[1] >= UNREADABLE_LOG_S:
+                    dropped[1] = time.monotonic()
+                    node.get_logger().error(
+                        f'dropped an unreadable {type_name(msg_type)} on {topic} '
+                        f'({len(data)} bytes: {e}); {dropped[0]} dropped so far')
+                return
+            callback(msg)
+            return
+        fast_callback(*fields)
+    return take
+
+
+def _recording_subscription(node, spool, msg_type, topic, callback, qos, fast=None):
     """Return a raw subscription that spools what it takes, then calls back with the message."""
     tid = spool.topic_id(topic, type_name(msg_type), published=False)
+    take = _taker(node, msg_type, topic, callback, fast)
 
     def recorded(data):
         spool.write_taken(tid, topic, data)
         spool.count_received(topic)
-        callback(deserialize_message(data, msg_type))
+        take(data)
     sub = node.create_subscription(msg_type, topic, recorded, qos, raw=True)
     spool.received.setdefault(topic, 0)
     return sub

@@ -27,7 +27,7 @@ import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import Joy, TimeReference
 
-from x4_common import topics
+from x4_common import cdr, topics
 from x4_common.ros_log import ClockCheck, LogLimiter
 from x4_common.ros_params import declare, Spec
 from x4_common.ros_run import run
@@ -73,8 +73,11 @@ class ControllerNode(Node):
         self.pub = create_publisher(self, Joy, topics.PC_CHANNELS)
         self.pub_diag = create_publisher(self, DiagnosticArray, topics.PC_DIAGNOSTICS)
         if self.p['input'] == 'topics':
-            create_subscription(self, PoseStamped, topics.POLHEMUS_POSE, self.on_pose)
-            create_subscription(self, TimeReference, topics.POLHEMUS_RX, self.on_rx)
+            create_subscription(self, PoseStamped, topics.POLHEMUS_POSE, self.on_pose,
+                                fast=(cdr.pose_stamped, self._on_pose))
+            create_subscription(self, TimeReference, topics.POLHEMUS_RX, self.on_rx,
+                                fast=(cdr.time_reference, self._on_rx))
+        self.enc = cdr.JoyEncoder('pc')             # the DAC write, as CDR bytes (cdr.py)
         self.add_post_set_parameters_callback(self._apply_set)
         if not self.p['lockstep'] and self.p['input'] == 'topics':
             self.create_timer(self.p['period_s'], self.on_tick)   # simulated clock
@@ -130,16 +133,20 @@ class ControllerNode(Node):
     def on_pose(self, msg):
         """Store a tracker pose until its delivery time reference arrives."""
         pp, q = msg.pose.position, msg.pose.orientation
-        pose = np.array([pp.x, pp.y, pp.z, q.x, q.y, q.z, q.w])
-        self.poses[ns_from_stamp(msg.header.stamp)] = pose
+        self._on_pose(ns_from_stamp(msg.header.stamp), (pp.x, pp.y, pp.z, q.x, q.y, q.z, q.w))
+
+    def _on_pose(self, t_ns, pose):
+        self.poses[t_ns] = np.array(pose)
         self._process()
 
     def on_rx(self, msg):
         """Store a delivery time reference until its pose (if any) arrives."""
-        delivery = ns_from_stamp(msg.header.stamp)
+        self._on_rx(ns_from_stamp(msg.header.stamp), ns_from_stamp(msg.time_ref), msg.source)
+
+    def _on_rx(self, delivery, t_ns, source):
         if not self.p['lockstep']:      # the watchdog runs on the clock: it must agree
             self.clock_check.check(delivery)
-        self.rxs[ns_from_stamp(msg.time_ref)] = (delivery, msg.source != 'none')
+        self.rxs[t_ns] = (delivery, source != 'none')
         self._process()
 
     def _process(self):
@@ -174,10 +181,7 @@ class ControllerNode(Node):
         self._diagnostics(now, status)
 
     def _publish(self, sticks, fault, t_ns):
-        m = Joy(axes=[float(v) for v in sticks], buttons=[int(fault)])
-        m.header.stamp = stamp(t_ns)
-        m.header.frame_id = 'pc'
-        self.pub.publish(m)
+        self.pub.publish(self.enc.encode(t_ns, sticks.tolist(), (int(fault),)))
 
     def _diagnostics(self, t_ns, status):
         fault = bool(status['fault'][0])

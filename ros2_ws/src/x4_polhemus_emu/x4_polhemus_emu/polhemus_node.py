@@ -39,7 +39,7 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import TimeReference
 
-from x4_common import topics
+from x4_common import cdr, topics
 from x4_common.ros_log import LogLimiter
 from x4_common.ros_params import declare, Spec
 from x4_common.ros_qos import subscription_qos
@@ -102,7 +102,7 @@ class PolhemusNode(Node):
             0.0, np.zeros((1, 3)), np.array([[0.0, 0.0, 0.0, 1.0]]))
         self.sampler = TrackerSampler(p, n=1)     # the timeline: tracker_sampler.py
         self.model = self.sampler.model
-        self.pending = deque()            # real time: (delivery_ns, pose msg or None, rx)
+        self.pending = deque()    # real time: (delivery ns, sampling ns, pose or None, rx)
         self.rejected = 0
         self.counts = {'samples': 0, 'no_record': 0, 'outside': 0, 'flips': 0}
         self.last_status = None
@@ -111,7 +111,10 @@ class PolhemusNode(Node):
         self.pub_pose = create_publisher(self, PoseStamped, topics.POLHEMUS_POSE)
         self.pub_rx = create_publisher(self, TimeReference, topics.POLHEMUS_RX)
         self.pub_diag = create_publisher(self, DiagnosticArray, topics.POLHEMUS_DIAGNOSTICS)
-        create_subscription(self, Odometry, topics.TRUTH_ODOM, self.on_truth)
+        create_subscription(self, Odometry, topics.TRUTH_ODOM, self.on_truth,
+                            fast=(cdr.odometry_pose, self._on_truth))
+        self.enc_pose = cdr.PoseStampedEncoder(p['frame_id'])   # CDR bytes: x4_common/cdr.py
+        self.enc_rx = cdr.TimeReferenceEncoder()
         if not p['lockstep']:
             self.sim_to_wall = SimToWall()
             self.delivery = Lateness(1_000_000)       # late by more than 1 ms: counted
@@ -135,12 +138,15 @@ class PolhemusNode(Node):
 
     def on_truth(self, msg):
         """Sample the truth at the tracker's sampling instants (bad truth: see _truth_ok)."""
-        t_ns = ns_from_stamp(msg.header.stamp)
+        pp, q = msg.pose.pose.position, msg.pose.pose.orientation
+        self._on_truth(ns_from_stamp(msg.header.stamp), (pp.x, pp.y, pp.z),
+                       (q.x, q.y, q.z, q.w))
+
+    def _on_truth(self, t_ns, position, orientation):
         if not self.sampler.due(t_ns):
             return
-        pp, q = msg.pose.pose.position, msg.pose.pose.orientation
-        pos = np.array([[pp.x, pp.y, pp.z]])
-        quat = np.array([[q.x, q.y, q.z, q.w]])
+        pos = np.array([position])
+        quat = np.array([orientation])
         if not _truth_ok(pos, quat):
             self.rejected += 1
             self.logs.log('rejected_truth', 'error',
@@ -158,20 +164,13 @@ class PolhemusNode(Node):
         self._count(status)
         pose = None
         if meas['valid'][0]:
-            pose = PoseStamped()
-            pose.header.stamp = stamp(t_ns)
-            pose.header.frame_id = self.p['frame_id']
-            pose.pose.position.x, pose.pose.position.y, pose.pose.position.z = \
-                map(float, meas['pos_m'][0])
-            o = pose.pose.orientation
-            o.x, o.y, o.z, o.w = map(float, meas['quat_w'][0])
-        rx = TimeReference(source='fastrak' if pose is not None else 'none')
-        rx.header.stamp = stamp(delivery)
-        rx.time_ref = stamp(t_ns)
+            pose = self.enc_pose.encode(t_ns, meas['pos_m'][0].tolist(),
+                                        meas['quat_w'][0].tolist())
+        rx = self.enc_rx.encode(delivery, t_ns, 'fastrak' if pose is not None else 'none')
         if self.p['lockstep']:
             self._send(pose, rx)
         else:
-            self.pending.append((delivery, pose, rx))
+            self.pending.append((delivery, t_ns, pose, rx))
             self._arm()
         self._diagnostics(t_ns, status, float(meas['range_m'][0]))
 
@@ -212,9 +211,9 @@ class PolhemusNode(Node):
                 time.sleep(wait * 1e-9)
         now = time.monotonic_ns()
         while self.pending and self._wall_of(self.pending[0][0]) <= now:
-            delivery, pose, rx = self.pending.popleft()
+            delivery, t_ns, pose, rx = self.pending.popleft()
             self._send(pose, rx)
-            if self.clock_since is not None and ns_from_stamp(rx.time_ref) < self.clock_since:
+            if self.clock_since is not None and t_ns < self.clock_since:
                 self.before_clock += 1       # start-up: no /clock to time it by yet
             else:
                 self.delivery.record(time.monotonic_ns() - self._wall_of(delivery))

@@ -40,7 +40,7 @@ import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import Imu, JointState, Joy
 
-from x4_common import topics
+from x4_common import cdr, topics
 from x4_common.ros_log import LogLimiter
 from x4_common.ros_params import declare, Spec
 from x4_common.ros_run import run
@@ -57,11 +57,11 @@ SPECS = [Spec('lockstep', False, 'wait for the DAC value of every PPM frame befo
               unit='-')] + RADIO_SPECS + ONBOARD_SPECS
 
 
-def _sticks(msg, what, logs):
-    a = np.asarray(msg.axes, dtype=float)
+def _sticks(axes, what, logs):
+    a = np.asarray(axes, dtype=float)
     if a.shape != (4,) or not np.all(np.isfinite(a)):
         logs.log('rejected_' + what.replace(' ', '_'), 'error',
-                 f'rejected {what} {list(msg.axes)}: needs 4 finite axes [roll, pitch, '
+                 f'rejected {what} {list(axes)}: needs 4 finite axes [roll, pitch, '
                  'throttle, yaw]; holding the last good values')
         return None
     return a
@@ -84,9 +84,13 @@ class RcBridgeNode(Node):
         self.pub_motors = create_publisher(self, JointState, topics.MOTORS)
         self.pub_frame = create_publisher(self, Joy, topics.RC_FRAME)
         self.pub_diag = create_publisher(self, DiagnosticArray, topics.RC_DIAGNOSTICS)
-        create_subscription(self, Joy, topics.PC_CHANNELS, self.on_pc)
+        create_subscription(self, Joy, topics.PC_CHANNELS, self.on_pc,
+                            fast=(cdr.joy, self._on_pc))
         create_subscription(self, Joy, topics.PILOT_STICKS, self.on_pilot)
-        create_subscription(self, Imu, topics.IMU, self.on_imu)
+        create_subscription(self, Imu, topics.IMU, self.on_imu,
+                            fast=(cdr.imu_rates, self._on_imu))
+        self.enc_motors = cdr.JointStateEncoder('', ROTOR_NAMES)   # CDR bytes: cdr.py
+        self.enc_frame = cdr.JoyEncoder('receiver')
         self.add_post_set_parameters_callback(self._apply_set)   # checks: declare()
         self.get_logger().info(f'radio ready: modes {modes}')
 
@@ -103,8 +107,10 @@ class RcBridgeNode(Node):
     # --- inputs -------------------------------------------------------------------------
     def on_pc(self, msg):
         """Take a DAC write of the PC."""
-        t = ns_from_stamp(msg.header.stamp)
-        a = _sticks(msg, 'PC channels', self.logs)
+        self._on_pc(ns_from_stamp(msg.header.stamp), msg.axes)
+
+    def _on_pc(self, t, axes, buttons=()):
+        a = _sticks(axes, 'PC channels', self.logs)
         if a is None:
             self.rejected += 1
             a = self.link.last_dac()
@@ -113,7 +119,7 @@ class RcBridgeNode(Node):
 
     def on_pilot(self, msg):
         """Take the pilot's sticks."""
-        a = _sticks(msg, 'pilot sticks', self.logs)
+        a = _sticks(msg.axes, 'pilot sticks', self.logs)
         if a is None:
             self.rejected += 1
             return
@@ -127,14 +133,17 @@ class RcBridgeNode(Node):
     def on_imu(self, msg):
         """One onboard loop period: answer with motor commands."""
         w = msg.angular_velocity
-        gyro = np.array([w.x, w.y, w.z])
+        self._on_imu(ns_from_stamp(msg.header.stamp), (w.x, w.y, w.z))
+
+    def _on_imu(self, t_ns, rates):
+        gyro = np.array(rates)
         if not np.all(np.abs(gyro) <= GYRO_MAX_RAD_S):              # NaN fails too
             self.rejected += 1
             self.logs.log('rejected_gyro', 'error',
                           f'rejected gyro sample {gyro.tolist()}: needs finite rates within '
                           f'+-{GYRO_MAX_RAD_S:g} rad/s; onboard loop holds the last good ones')
             gyro = np.where(np.abs(gyro) <= GYRO_MAX_RAD_S, gyro, np.nan)   # held by Onboard
-        self.imu_queue.append((ns_from_stamp(msg.header.stamp), gyro))
+        self.imu_queue.append((t_ns, gyro))
         self._drain()
 
     # --- radio + onboard ----------------------------------------------------------------
@@ -147,16 +156,11 @@ class RcBridgeNode(Node):
                 self.get_logger().warn(f'imu stamped {t_ns} ns: skipped PPM frames '
                                        f'{link.skipped[0]}..{link.skipped[1]}, latching '
                                        'only the newest')
-            m = JointState(name=ROTOR_NAMES, velocity=[float(v) for v in omega])
-            m.header.stamp = stamp(t_ns)
-            self.pub_motors.publish(m)
+            self.pub_motors.publish(self.enc_motors.encode(t_ns, omega.tolist()))
 
     def _publish_frame(self, j, t_ns, sticks):
-        m = Joy(axes=[float(v) for v in sticks],
-                buttons=[int(b) for b in self.radio.auto_mask()])
-        m.header.stamp = stamp(t_ns)
-        m.header.frame_id = 'receiver'
-        self.pub_frame.publish(m)
+        self.pub_frame.publish(self.enc_frame.encode(
+            t_ns, [float(v) for v in sticks], [int(b) for b in self.radio.auto_mask()]))
         if j % 45 == 0:                         # about once a simulated second
             self._diagnostics(t_ns)
 

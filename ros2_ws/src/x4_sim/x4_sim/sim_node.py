@@ -37,7 +37,7 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 
-from x4_common import topics
+from x4_common import cdr, topics
 from x4_common.ros_log import LogLimiter
 from x4_common.ros_params import declare
 from x4_common.ros_run import run
@@ -74,11 +74,13 @@ class SimNode(Node):
         self.pub_imu = create_publisher(self, Imu, topics.IMU)
         self.pub_odom = create_publisher(self, Odometry, topics.TRUTH_ODOM)
         self.pub_dist = create_publisher(self, WrenchStamped, topics.DISTURBANCE)
-        create_subscription(self, JointState, topics.MOTORS, self.on_motors)
+        create_subscription(self, JointState, topics.MOTORS, self.on_motors,
+                            fast=(cdr.joint_state_velocity, self._on_motors))
         create_subscription(self, WrenchStamped, topics.EXTERNAL_WRENCH, self.on_wrench)
-        self.imu_msg = Imu()
-        self.imu_msg.header.frame_id = p['child_frame_id']
-        self.imu_msg.orientation_covariance[0] = -1.0   # REP 145: no orientation estimate
+        # CDR bytes without message objects (x4_common/cdr.py); the imu carries no
+        # orientation estimate (covariance[0] = -1, REP 145).
+        self.enc_imu = cdr.ImuEncoder(p['child_frame_id'])
+        self.enc_odom = cdr.OdometryEncoder(p['frame_id'], p['child_frame_id'])
         self.wait_specs = self._parse_wait(p['lockstep_wait_topics'])
         self.wait_since = time.monotonic()
         self.start_timer = self.create_timer(0.05, self._try_start)
@@ -121,16 +123,18 @@ class SimNode(Node):
 
     def on_motors(self, msg):
         """Apply a motor command; in lockstep it releases the next integration interval."""
-        cmd = np.asarray(msg.velocity, dtype=float)
+        self._on_motors(ns_from_stamp(msg.header.stamp), msg.velocity)
+
+    def _on_motors(self, t_msg, velocity):
+        cmd = np.asarray(velocity, dtype=float)
         if cmd.shape != (4,) or not np.all(np.isfinite(cmd)):
             self.rejected += 1
             self.logs.log('rejected_motors', 'error', f'rejected motor command '
-                          f'{list(msg.velocity)}: needs 4 finite rotor speeds; holding the '
+                          f'{list(velocity)}: needs 4 finite rotor speeds; holding the '
                           'last good one')
             if not self.p['lockstep']:
                 return
             cmd = self.tl.omega_cmd[0]
-        t_msg = ns_from_stamp(msg.header.stamp)
         if self.p['lockstep']:
             if t_msg != self.waiting_for:
                 self.logs.log('ignored_motors', 'warning', f'lockstep: ignored motor command '
@@ -182,14 +186,14 @@ class SimNode(Node):
         if self.end_ns and self.tl.t_ns >= self.end_ns:
             if not self.end_published:
                 self.end_published = True
-                self.pub_clock.publish(Clock(clock=stamp(self.tl.t_ns)))
+                self.pub_clock.publish(cdr.encode_clock(self.tl.t_ns))
             return
         now = time.monotonic_ns()
         if self.wall0_ns is None:
             self.wall0_ns = now - int(self.tl.t_ns / self.p['real_time_factor'])
         self.ticks.record(now - self.wall0_ns - int(self.tl.t_ns / self.p['real_time_factor']))
         if self.tl.t_ns % self.clock_ns == 0:
-            self.pub_clock.publish(Clock(clock=stamp(self.tl.t_ns)))
+            self.pub_clock.publish(cdr.encode_clock(self.tl.t_ns))
         self._advance_to(self.tl.t_ns + min(self.clock_ns, self.imu_ns))
         self._publish_frame(clock=False)
 
@@ -223,35 +227,20 @@ class SimNode(Node):
             self._publish_odom()
         end = self.end_ns and self.tl.t_ns >= self.end_ns
         if clock and (self.tl.t_ns % self.clock_ns == 0 or end):
-            self.pub_clock.publish(Clock(clock=stamp(self.tl.t_ns)))
+            self.pub_clock.publish(cdr.encode_clock(self.tl.t_ns))
         if end:
             self.get_logger().info(f'end time {s_from_ns(self.end_ns)} s reached')
             return
         if self.tl.t_ns % self.imu_ns:
             return                                   # a real-time tick between samples
-        m = self.imu_msg
-        m.header.stamp = stamp(self.tl.t_ns)
         w, a = self.tl.imu_sample()                  # gyro bias/noise: params.py
-        w, a = w[0], a[0]
-        m.angular_velocity.x, m.angular_velocity.y, m.angular_velocity.z = map(float, w)
-        m.linear_acceleration.x, m.linear_acceleration.y, m.linear_acceleration.z = \
-            map(float, a)
-        self.pub_imu.publish(m)
+        self.pub_imu.publish(self.enc_imu.encode(self.tl.t_ns, w[0].tolist(), a[0].tolist()))
 
     def _publish_odom(self):
-        x = self.plant.x[0]
-        m = Odometry()
-        m.header.stamp = stamp(self.tl.t_ns)
-        m.header.frame_id = self.p['frame_id']
-        m.child_frame_id = self.p['child_frame_id']
-        pp, q = m.pose.pose.position, m.pose.pose.orientation
-        pp.x, pp.y, pp.z = map(float, x[0:3])
-        q.x, q.y, q.z, q.w = map(float, x[6:10])
-        v_body = self.plant.velocity_body()[0]     # nav_msgs: twist in the child frame
-        tl, ta = m.twist.twist.linear, m.twist.twist.angular
-        tl.x, tl.y, tl.z = map(float, v_body)
-        ta.x, ta.y, ta.z = map(float, x[10:13])
-        self.pub_odom.publish(m)
+        x = self.plant.x[0].tolist()
+        v_body = self.plant.velocity_body()[0].tolist()   # nav_msgs: twist in the child frame
+        self.pub_odom.publish(self.enc_odom.encode(self.tl.t_ns, x[0:3], x[6:10], v_body,
+                                                   x[10:13]))
 
     def _publish_disturbance(self):
         """At truth instants, the hand wrench while a push is on (and once zero after)."""
