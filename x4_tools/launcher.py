@@ -85,6 +85,12 @@ def claim_domain():
     raise RunError(f'no free ROS domain id in {DOMAIN_RANGE}: too many runs at once')
 
 
+# Lockstep: every node runs under SCHED_BATCH (no privilege needed; its threads inherit
+# it).  A node woken by a message then no longer preempts the publisher in the middle
+# of its callback: on 2 cores the four-process graph runs 10-15 % faster (README
+# "Measured").  Real time keeps the normal policy: there wake-up latency is the point.
+BATCH_ENV = 'X4_SCHED_BATCH'
+
 # Started between the launcher and each node's executable: from exec on, the node gets
 # SIGTERM when the launcher dies, even by SIGKILL (Linux PR_SET_PDEATHSIG survives exec),
 # so a node still importing its modules is stopped at once too.
@@ -93,6 +99,8 @@ PDEATHSIG_EXEC = (
     'ctypes.CDLL(None).prctl(1, int(signal.SIGTERM), 0, 0, 0)\n'
     'if os.getppid() != int(sys.argv[1]):\n'
     '    sys.exit(143)\n'
+    f'if os.environ.pop({BATCH_ENV!r}, None):\n'
+    '    os.sched_setscheduler(0, os.SCHED_BATCH, os.sched_param(0))\n'
     'os.execv(sys.argv[2], sys.argv[2:])\n')
 
 
@@ -153,6 +161,8 @@ class Run:
         env = dict(_child_env(), X4_SPOOL_DIR=str(self.out / 'spool'),
                    X4_LAUNCHER_PID=str(os.getpid()), ROS_DOMAIN_ID=str(self.domain_id))
         env.pop(TAKEN_ENV, None)
+        if self.sc['mode'] == 'lockstep':
+            env[BATCH_ENV] = '1'
         cwd = None
         if self._external(key):     # no spool: its consumers record what they take
             argv = list(self.sc['controller_command'])

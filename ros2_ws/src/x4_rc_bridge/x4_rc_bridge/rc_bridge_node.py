@@ -151,12 +151,15 @@ class RcBridgeNode(Node):
         link = self.link
         while self.imu_queue and (not self.p['lockstep'] or link.ready(self.imu_queue[0][0])):
             t_ns, gyro = self.imu_queue.popleft()
-            omega = link.on_imu(t_ns, gyro[None], self._publish_frame)[0]
+            frames = []          # published after the motor command: the plant waits on it
+            omega = link.on_imu(t_ns, gyro[None], lambda *f: frames.append(f))[0]
             if link.skipped:
                 self.get_logger().warn(f'imu stamped {t_ns} ns: skipped PPM frames '
                                        f'{link.skipped[0]}..{link.skipped[1]}, latching '
                                        'only the newest')
             self.pub_motors.publish(self.enc_motors.encode(t_ns, omega.tolist()))
+            for f in frames:
+                self._publish_frame(*f)
 
     def _publish_frame(self, j, t_ns, sticks):
         self.pub_frame.publish(self.enc_frame.encode(

@@ -222,19 +222,18 @@ class SimNode(Node):
         self._publish_disturbance()
 
     def _publish_frame(self, clock=True):
-        """Publish /clock and, at imu instants, the imu sample (and odom at t = 0)."""
+        """Publish, at imu instants, the imu sample (and odom at t = 0), then /clock."""
         if self.tl.t_ns == 0:
             self._publish_odom()
         end = self.end_ns and self.tl.t_ns >= self.end_ns
+        if not end and self.tl.t_ns % self.imu_ns == 0:   # not a real-time tick between
+            w, a = self.tl.imu_sample()                  # gyro bias/noise: params.py
+            self.pub_imu.publish(self.enc_imu.encode(self.tl.t_ns, w[0].tolist(),
+                                                     a[0].tolist()))
         if clock and (self.tl.t_ns % self.clock_ns == 0 or end):
             self.pub_clock.publish(cdr.encode_clock(self.tl.t_ns))
         if end:
             self.get_logger().info(f'end time {s_from_ns(self.end_ns)} s reached')
-            return
-        if self.tl.t_ns % self.imu_ns:
-            return                                   # a real-time tick between samples
-        w, a = self.tl.imu_sample()                  # gyro bias/noise: params.py
-        self.pub_imu.publish(self.enc_imu.encode(self.tl.t_ns, w[0].tolist(), a[0].tolist()))
 
     def _publish_odom(self):
         x = self.plant.x[0].tolist()
