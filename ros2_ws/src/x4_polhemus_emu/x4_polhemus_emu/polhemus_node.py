@@ -76,8 +76,10 @@ SPECS = [
          '[rad/s]', 1.0, 1e4),
 ]
 # Real time: the executor's timers fire up to ~1 ms late on 2 busy cores (measured p99);
-# the delivery timer fires this much early and the last stretch is a plain sleep.
+# the delivery timer fires this much early, sleeps to SPIN_NS before the due instant
+# (a sleep overshoots by ~60 us here) and spins the rest.
 TIMER_LEAD_NS = 1_000_000
+SPIN_NS = 150_000
 STATUS_TEXT = {0: 'ok', STATUS_OUTSIDE_WORKSPACE: 'outside the 90 cm workspace',
                STATUS_HEMISPHERE_FLIP: 'hemisphere flip (position signs inverted)',
                STATUS_NO_RECORD: 'no record'}
@@ -206,9 +208,13 @@ class PolhemusNode(Node):
         self.destroy_timer(self.timer)
         self.timer = None
         if self.pending:
-            wait = self._wall_of(self.pending[0][0]) - time.monotonic_ns()
+            due = self._wall_of(self.pending[0][0])
+            wait = due - time.monotonic_ns()
             if 0 < wait <= TIMER_LEAD_NS:
-                time.sleep(wait * 1e-9)
+                if wait > SPIN_NS:
+                    time.sleep((wait - SPIN_NS) * 1e-9)
+                while time.monotonic_ns() < due:
+                    pass
         now = time.monotonic_ns()
         while self.pending and self._wall_of(self.pending[0][0]) <= now:
             delivery, t_ns, pose, rx = self.pending.popleft()
