@@ -106,7 +106,9 @@ def main(argv=None):
     for what, s in (real_time or {}).items():
         print(f"real time, {what.replace('_', ' ')}: {s['events']} events, lateness p50 "
               f"{s['p50_ms']} ms, p99 {s['p99_ms']} ms, max {s['max_ms']} ms; "
-              f"{s['late_by_more_than_a_period']} late by more than {s['period_ms']} ms")
+              f"{s['late_by_more_than_a_period']} late by more than {s['period_ms']} ms"
+              + (f"; publish calls p50 {s['publish_call_p50_ms']} ms, p99 "
+                 f"{s['publish_call_p99_ms']} ms" if 'publish_call_p99_ms' in s else ''))
     if real_time and not real_time.get('wall_ticks', {'real_time_kept': 1})['real_time_kept']:
         print('warning: real time was not kept (the machine was too busy); lockstep '
               'mode gives the same result under any load', file=sys.stderr)

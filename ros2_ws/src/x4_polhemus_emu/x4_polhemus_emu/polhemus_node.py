@@ -119,7 +119,11 @@ class PolhemusNode(Node):
         self.enc_rx = cdr.TimeReferenceEncoder()
         if not p['lockstep']:
             self.sim_to_wall = SimToWall()
+            # Lateness of the hand-off to DDS (the record leaves the emulated line) and,
+            # apart, how long the publish calls take: on 2 cores the PC, woken by the
+            # record, preempts them and runs its own work inside them (~0.4 ms).
             self.delivery = Lateness(1_000_000)       # late by more than 1 ms: counted
+            self.publish_call = Lateness(1_000_000)
             self.steady = Clock(clock_type=ClockType.STEADY_TIME)
             self.timer = None
             self.before_clock = 0                     # records sampled before any /clock
@@ -218,11 +222,13 @@ class PolhemusNode(Node):
         now = time.monotonic_ns()
         while self.pending and self._wall_of(self.pending[0][0]) <= now:
             delivery, t_ns, pose, rx = self.pending.popleft()
+            handed = time.monotonic_ns()
             self._send(pose, rx)
             if self.clock_since is not None and t_ns < self.clock_since:
                 self.before_clock += 1       # start-up: no /clock to time it by yet
             else:
-                self.delivery.record(time.monotonic_ns() - self._wall_of(delivery))
+                self.delivery.record(handed - self._wall_of(delivery))
+                self.publish_call.record(time.monotonic_ns() - handed)
         self._arm()
 
     def close(self):
@@ -231,14 +237,18 @@ class PolhemusNode(Node):
             self.serial.close()
         if self.p['lockstep']:
             return
-        s = dict(self.delivery.summary(), before_first_clock=self.before_clock)
+        calls = self.publish_call.summary()
+        s = dict(self.delivery.summary(), before_first_clock=self.before_clock,
+                 publish_call_p50_ms=calls.get('p50_ms'),
+                 publish_call_p99_ms=calls.get('p99_ms'))
         spool = spool_of(self)
         if spool is not None:
             spool.stats['record_delivery'] = s
         if s['events']:
             self.get_logger().info(
                 f"record delivery lateness: p50 {s['p50_ms']} ms, p99 {s['p99_ms']} ms, "
-                f"max {s['max_ms']} ms over {s['events']} records")
+                f"max {s['max_ms']} ms over {s['events']} records (publish calls: p50 "
+                f"{s['publish_call_p50_ms']} ms, p99 {s['publish_call_p99_ms']} ms)")
 
     def _count(self, status):
         c = self.counts
