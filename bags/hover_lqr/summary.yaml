@@ -1,6 +1,6 @@
 bag: bag
 lost: []
-measured_sim_s: 138.6
+measured_sim_s: 139.2
 messages: 55547
 metrics:
   duration_s: 139.995
@@ -23,7 +23,7 @@ mode: lockstep
 node_stats: {}
 plot: plot.png
 real_time: null
-real_time_factor: 14.305386855548594
+real_time_factor: 19.708817967428253
 ros_domain_id: 1
 scenario: hover_lqr
 sim_time_s: 140.0
@@ -65,6 +65,6 @@ topics:
   /x4/truth/odom:
     published: 8236
     recorded: 8236
-total_wall_s: 14.345192151000447
+total_wall_s: 11.917862928999966
 unprocessed: []
-wall_time_s: 9.688657943999715
+wall_time_s: 7.062828436999553

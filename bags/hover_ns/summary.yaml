@@ -1,6 +1,6 @@
 bag: bag
 lost: []
-measured_sim_s: 139.4
+measured_sim_s: 139.0
 messages: 55547
 metrics:
   duration_s: 139.995
@@ -23,7 +23,7 @@ mode: lockstep
 node_stats: {}
 plot: plot.png
 real_time: null
-real_time_factor: 14.408212496400697
+real_time_factor: 24.002037877309963
 ros_domain_id: 1
 scenario: hover_ns
 sim_time_s: 140.0
@@ -65,6 +65,6 @@ topics:
   /x4/truth/odom:
     published: 8236
     recorded: 8236
-total_wall_s: 14.220533249000255
+total_wall_s: 10.790352037000048
 unprocessed: []
-wall_time_s: 9.675037762999636
+wall_time_s: 5.79117492900059

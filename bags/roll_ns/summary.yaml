@@ -1,6 +1,6 @@
 bag: bag
 lost: []
-measured_sim_s: 108.9
+measured_sim_s: 107.9
 messages: 40577
 metrics:
   duration_s: 109.99
@@ -23,7 +23,7 @@ mode: lockstep
 node_stats: {}
 plot: plot.png
 real_time: null
-real_time_factor: 15.452494517921245
+real_time_factor: 23.371813340242102
 ros_domain_id: 1
 scenario: roll_ns
 sim_time_s: 110.0
@@ -65,6 +65,6 @@ topics:
   /x4/truth/odom:
     published: 6471
     recorded: 6471
-total_wall_s: 11.65170824300003
+total_wall_s: 8.071028787000614
 unprocessed: []
-wall_time_s: 7.047405833000084
+wall_time_s: 4.616672161000679
