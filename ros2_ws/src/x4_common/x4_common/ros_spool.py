@@ -108,16 +108,7 @@ def create_subscription(node, msg_type, topic, callback, qos=None, fast=None):
     if spool is not None and resolved in os.environ.get(TAKEN_ENV, '').split(','):
         return _recording_subscription(node, spool, msg_type, resolved, callback, qos, fast)
     if fast is None and spool is None:
-        return node.create_subscription(msg_type, topic, callback, qos)
-    if fast is None:
-        sub = None
-
-        def counted(msg):
-            spool.count_received(sub.topic_name)
-            callback(msg)
-        sub = node.create_subscription(msg_type, topic, counted, qos)
-        spool.received.setdefault(sub.topic_name, 0)
-        return sub
+        return node.create_subscription(msg_type, topic, callback, qos)   # plain rclpy
     take = _taker(node, msg_type, resolved, callback, fast)
     if spool is not None:
         spool.received.setdefault(resolved, 0)
@@ -131,28 +122,29 @@ def create_subscription(node, msg_type, topic, callback, qos=None, fast=None):
 
 def _taker(node, msg_type, topic, callback, fast):
     """Return the raw callback: fast decode, else rclpy deserialization, else drop (logged)."""
-    if fast is None:
-        return lambda data: callback(deserialize_message(data, msg_type))
-    decode, fast_callback = fast
+    decode, fast_callback = fast or (None, None)
     dropped = [0, -UNREADABLE_LOG_S]        # count, monotonic time of the last log
 
     def take(data):
-        try:
-            fields = decode(data)
-        except (ValueError, struct.error, UnicodeDecodeError):
+        if decode is not None:
             try:
-                msg = deserialize_message(data, msg_type)
-            except Exception as e:      # noqa: B902 - rclpy raises several kinds
-                dropped[0] += 1
-                if time.monotonic() - dropped[1] >= UNREADABLE_LOG_S:
-                    dropped[1] = time.monotonic()
-                    node.get_logger().error(
-                        f'dropped an unreadable {type_name(msg_type)} on {topic} '
-                        f'({len(data)} bytes: {e}); {dropped[0]} dropped so far')
+                fields = decode(data)
+            except (ValueError, struct.error, UnicodeDecodeError):
+                pass                        # not this layout: rclpy reads it
+            else:
+                fast_callback(*fields)
                 return
-            callback(msg)
+        try:
+            msg = deserialize_message(data, msg_type)
+        except Exception as e:      # noqa: B902 - rclpy raises several kinds
+            dropped[0] += 1
+            if time.monotonic() - dropped[1] >= UNREADABLE_LOG_S:
+                dropped[1] = time.monotonic()
+                node.get_logger().error(
+                    f'dropped an unreadable {type_name(msg_type)} on {topic} '
+                    f'({len(data)} bytes: {e}); {dropped[0]} dropped so far')
             return
-        fast_callback(*fields)
+        callback(msg)
     return take
 
 
