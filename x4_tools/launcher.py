@@ -87,7 +87,7 @@ def claim_domain():
 
 # Lockstep: every node runs under SCHED_BATCH (no privilege needed; its threads inherit
 # it).  A node woken by a message then no longer preempts the publisher in the middle
-# of its callback: on 2 cores the four-process graph runs 10-15 % faster (README
+# of its callback: on 2 cores the four-process graph runs 10-20 % faster (README
 # "Measured").  Real time keeps the normal policy: there wake-up latency is the point.
 BATCH_ENV = 'X4_SCHED_BATCH'
 

@@ -51,9 +51,9 @@ def _stamp(t_ns):
 class _Layout:
     """The constant bytes of a message after its stamp, tracking the payload offset."""
 
-    def __init__(self):
+    def __init__(self, offset=_STAMP.size):
         self.chunks = []
-        self.offset = _STAMP.size         # payload offset: the stamp comes first
+        self.offset = offset              # payload offset (default: after the stamp)
 
     def raw(self, data):
         self.chunks.append(data)
@@ -120,32 +120,29 @@ class PoseStampedEncoder:
 
 
 class TimeReferenceEncoder:
-    """sensor_msgs/TimeReference with an empty header frame id."""
+    """sensor_msgs/TimeReference: header (frame id fixed), time_ref, source."""
 
     def __init__(self, frame_id=''):
-        self.frame = _string(frame_id, _STAMP.size)
+        head = _Layout().string(frame_id).align(4)
+        self.head, self.tail_offset = head.joined(), head.offset + _STAMP.size
         self.sources = {}
 
     def encode(self, t_ns, time_ref_ns, source):
         """Return the message bytes: header stamp t_ns, time_ref, source."""
         tail = self.sources.get(source)
         if tail is None:
-            off = _STAMP.size + len(self.frame)
-            pad = _pad(off, 4)
-            text = _string(source, off + len(pad) + _STAMP.size)
             # The end padded to 4 bytes: what the graph's rclpy publisher wrote (the
             # reference bags hold it; readers ignore trailing padding).
-            text += _pad(off + len(pad) + _STAMP.size + len(text), 4)
-            tail = self.sources[source] = (pad, text)
-        return b''.join((ENCAPSULATION_LE, _stamp(t_ns), self.frame, tail[0],
-                         _stamp(time_ref_ns), tail[1]))
+            tail = self.sources[source] = \
+                _Layout(self.tail_offset).string(source).align(4).joined()
+        return b''.join((ENCAPSULATION_LE, _stamp(t_ns), self.head, _stamp(time_ref_ns), tail))
 
 
 class JoyEncoder:
     """sensor_msgs/Joy: float32 axes, int32 buttons (sizes fixed at first use)."""
 
     def __init__(self, frame_id):
-        self.frame = _string(frame_id, _STAMP.size)
+        self.head = _Layout().string(frame_id).align(4).joined()
         self.shapes = {}
 
     def encode(self, t_ns, axes, buttons):
@@ -153,12 +150,9 @@ class JoyEncoder:
         key = (len(axes), len(buttons))
         shape = self.shapes.get(key)
         if shape is None:
-            off = _STAMP.size + len(self.frame)
-            pad = _pad(off, 4)
-            shape = self.shapes[key] = (
-                pad, struct.Struct(f'<I{key[0]}fI{key[1]}i'))
-        return b''.join((ENCAPSULATION_LE, _stamp(t_ns), self.frame, shape[0],
-                         shape[1].pack(key[0], *axes, key[1], *buttons)))
+            shape = self.shapes[key] = struct.Struct(f'<I{key[0]}fI{key[1]}i')
+        return b''.join((ENCAPSULATION_LE, _stamp(t_ns), self.head,
+                         shape.pack(key[0], *axes, key[1], *buttons)))
 
 
 class JointStateEncoder:
